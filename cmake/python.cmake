@@ -18,7 +18,8 @@ if(AFSIM_PYTHON AND Python3_FOUND AND Python3_NumPy_FOUND)
   set(AFSIM_PYTHON_BUILT ON)
   set(AFSIM_PYDIR ${PROJECT_BINARY_DIR}/python/afsim)
   Python3_add_library(afsim_python MODULE WITH_SOABI ${PROJECT_SOURCE_DIR}/python/src/core.c
-    ${PROJECT_SOURCE_DIR}/python/src/h5read.c ${PROJECT_SOURCE_DIR}/python/src/tools.c)
+    ${PROJECT_SOURCE_DIR}/python/src/h5read.c ${PROJECT_SOURCE_DIR}/python/src/tools.c
+    ${PROJECT_SOURCE_DIR}/python/src/build.c)
   set_target_properties(afsim_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${AFSIM_PYDIR}
     INSTALL_RPATH "$ORIGIN/../../../../${CMAKE_INSTALL_LIBDIR}")
   target_compile_definitions(afsim_python PRIVATE NPY_NO_DEPRECATED_API=NPY_1_7_API_VERSION)

@@ -23,8 +23,8 @@ import tempfile as _tempfile
 from . import _core
 from ._core import ConfigError, Error, FileError, RunError
 
-__all__ = ["Config", "Run", "Result", "run", "open", "lsa", "boundary", "phase", "analyze", "galerkin",
-           "sweep", "keys", "Error", "ConfigError", "RunError", "FileError", "__version__"]
+__all__ = ["Config", "Run", "Result", "run", "open", "lsa", "boundary", "phase", "analyze", "measures",
+           "galerkin", "sweep", "keys", "Error", "ConfigError", "RunError", "FileError", "__version__"]
 __version__ = _core.version()
 
 _KEYS = _core.key_table()  # (section, key, type, default, help)
@@ -266,4 +266,4 @@ def open(path):
     return Result(attrs, data, path, dataset_attrs)
 
 
-from ._tools import analyze, boundary, galerkin, lsa, phase, sweep  # noqa: E402
+from ._tools import analyze, boundary, galerkin, lsa, measures, phase, sweep  # noqa: E402

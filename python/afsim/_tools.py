@@ -54,33 +54,45 @@ def phase(cfg=None, x="R:0:4:161", y="Pe:0:160:321", *, threads=0, tol=1e-8, nma
                        **_modes(nmax, kmax, continuous, rule))
 
 
-_MEASURES = ("psd", "svd", "incoherence", "peaks", "classify")
+def measures():
+    """The table of analysis measures (include/afsim/measures.h) in the order ``afsim analyze``
+    reports them: a list of (name, help). ``analyze(run, [name, ...])`` takes these names."""
+    return [(name, help) for name, _, help in _core.measures()[0]]
+
+
+def _measure_mask(names):
+    """The bits of the measures named (None: those of ``afsim analyze --all``)."""
+    table, all_bits = _core.measures()
+    bits = {name: bit for name, bit, _ in table}
+    if names is None:
+        return all_bits
+    if isinstance(names, str):
+        names = [names]
+    mask = 0
+    for m in names:
+        if m == "all":
+            mask |= all_bits
+        elif m in bits:
+            mask |= bits[m]
+        else:
+            raise _core.ConfigError(f"unknown measure '{m}' (known: {', '.join(bits)}, all)")
+    return mask
 
 
 def analyze(run, measures=None, *, tmin=None, tmax=None, site=None, delta=0.05, bin=16, gopal_delta=-0.05,
             segment=0, prominence=0.1, max_jump=1.0, merge_radius=2.0, modes=3, lyapunov=None, output=None,
             png_prefix=None):
     """Pattern diagnostics (``afsim analyze --json``) of a Run or a run file: a dict with the
-    same names as the command's JSON ("window", "site_x", "psd", "svd", "incoherence",
-    "peaks", "class", "classification", "lyapunov"), and "arrays" (t, x, series_A, and per
-    measure freq, psd, k, spatial_power, mu, coherent, peak_counts, sigma, energy). measures:
-    a list of "psd", "svd", "incoherence", "peaks", "classify" (default all). The options
-    are the command's (--tmin, --tmax, --site, --delta, --bin, --gopal-delta, --segment,
-    --prominence, --max-jump, --merge-radius, --modes, --lyapunov, -o, --png-prefix).
-    A run kept in memory is written to a temporary file first."""
-    if measures is None:
-        mask = 31
-    else:
-        if isinstance(measures, str):
-            measures = [measures]
-        mask = 0
-        for m in measures:
-            if m == "all":
-                mask |= 31
-            elif m in _MEASURES:
-                mask |= 1 << _MEASURES.index(m)
-            else:
-                raise _core.ConfigError(f"unknown measure '{m}' (known: {', '.join(_MEASURES)}, all)")
+    same names as the command's JSON, reported by the library's measure table ("file",
+    "window", "site_x", "psd", "svd", "incoherence", "peaks", "class", "classification",
+    "lyapunov", "resolution", ...), and "arrays" (t, x, series_A, series_I, and per measure
+    freq, psd, k, spatial_power, svd_raw_sigma, svd_centered_sigma, mu, coherent,
+    peak_counts). measures: a list of names of the table (afsim.measures(): "psd", "svd",
+    "incoherence", "peaks", "classify", "lyapunov", "moments", or "all"; default those of
+    --all). The options are the command's (--tmin, --tmax, --site, --delta, --bin,
+    --gopal-delta, --segment, --prominence, --max-jump, --merge-radius, --modes, --lyapunov,
+    -o, --png-prefix). A run kept in memory is written to a temporary file first."""
+    mask = _measure_mask(measures)
     nan = float("nan")
     opts = dict(measures=mask, tmin=nan if tmin is None else float(tmin), tmax=nan if tmax is None else float(tmax),
                 site=nan if site is None else float(site), delta=float(delta), bin=int(bin),

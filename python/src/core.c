@@ -308,10 +308,9 @@ static PyObject *read_run(const char *path) {
   return NULL;
 }
 
-/* open(path): a run file; a path that does not exist is tried with ".part" (a run being
- * written, or left by a killed one). */
-static PyObject *open_run(PyObject *self, PyObject *arg) {
-  (void)self;
+/* fn(the run file arg names): its path, or PATH.part where the path does not exist and that
+ * does (a run being written, or left by a killed one). */
+static PyObject *on_run_file(PyObject *arg, PyObject *(*fn)(const char *path)) {
   PyObject *bytes = NULL;
   if (!PyUnicode_FSConverter(arg, &bytes)) return NULL;
   const char *path = PyBytes_AS_STRING(bytes);
@@ -319,9 +318,15 @@ static PyObject *open_run(PyObject *self, PyObject *arg) {
   if (access(path, F_OK) != 0 && snprintf(part, sizeof part, "%s.part", path) < (int)sizeof part &&
       access(part, F_OK) == 0)
     path = part;
-  PyObject *d = read_run(path);
+  PyObject *v = fn(path);
   Py_DECREF(bytes);
-  return d;
+  return v;
+}
+
+/* open(path): a run file (on_run_file). */
+static PyObject *open_run(PyObject *self, PyObject *arg) {
+  (void)self;
+  return on_run_file(arg, read_run);
 }
 
 /* ---- runs ---- */
@@ -436,118 +441,108 @@ static PyObject *memory_run(const afsim_config *cfg, const sample_buffer *b, con
   return d;
 }
 
-/* run(cfg, output=None, progress=None, lyapunov=False, png=None) -> dict (see read_run).
- * A blow-up raises RunError with .partial = the samples before it. */
-static PyObject *run(PyObject *self, PyObject *args, PyObject *kw) {
-  (void)self;
-  static char *names[] = {"cfg", "output", "progress", "lyapunov", "png", "lyapunov_transient", "resume", NULL};
-  afpy_config *c;
-  PyObject *output = Py_None, *progress = Py_None, *png_obj = Py_None, *resume_obj = Py_None;
-  int lyapunov = 0;
-  double transient = 0;
-  if (!PyArg_ParseTupleAndKeywords(args, kw, "O!|OOpOdO", names, &afpy_config_type, &c, &output, &progress,
-                                   &lyapunov, &png_obj, &transient, &resume_obj))
-    return NULL;
-  if (progress != Py_None && !PyCallable_Check(progress)) {
-    PyErr_SetString(PyExc_TypeError, "progress must be callable as progress(t, T)");
-    return NULL;
-  }
-  PyObject *out_bytes = NULL, *png_bytes = NULL;
-  if (resume_obj != Py_None) output = resume_obj; /* a resumed run appends to its file */
-  if (output != Py_None && !PyUnicode_FSConverter(output, &out_bytes)) return NULL;
-  if (png_obj != Py_None && !PyUnicode_FSConverter(png_obj, &png_bytes)) {
-    Py_XDECREF(out_bytes);
-    return NULL;
-  }
-  const afsim_config *cfg = &c->cfg;
-  const char *out = out_bytes ? PyBytes_AS_STRING(out_bytes) : NULL;
-  /* png None: the configuration's output.png, as the command without --png (only with a file) */
-  const char *png = png_bytes ? PyBytes_AS_STRING(png_bytes) : out ? c->cfg.output.png : "";
+/* The command's checks of a run's figure and output before it starts: 1, or 0 with an
+ * exception set. */
+static int run_checks(const afsim_config *cfg, const char *out, const char *png) {
   afsim_error err;
   afsim_status st = AFSIM_OK;
-  if (png[0]) {
-    const char *dot = strrchr(png, '.');
-    if (!out) st = afsim_error_set(&err, AFSIM_ERR_INPUT, "png %s: a figure needs an output file", png);
-    else if (!dot || (strcmp(dot, ".png") && strcmp(dot, ".svg") && strcmp(dot, ".pdf")))
-      st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--png %s: the figure must end in .png, .svg or .pdf", png);
-  }
+  if (png[0] && !out) st = afsim_error_set(&err, AFSIM_ERR_INPUT, "png %s: a figure needs an output file", png);
+  else if (png[0] && !afpy_has_suffix(png, afpy_figure_suffixes))
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--png %s: the figure must end in .png, .svg or .pdf", png);
   if (st == AFSIM_OK && out) st = afsim_figures2d_check(cfg, &err);
-  if (st != AFSIM_OK) {
-    Py_XDECREF(out_bytes);
-    Py_XDECREF(png_bytes);
-    return afpy_raise(&err);
-  }
-  afpy_watch w;
-  afpy_watch_init(&w, progress);
-  sample_buffer buf = {0};
-  afsim_run_opts opts = {.output = out, .no_file = out == NULL, .resume = resume_obj != Py_None ? out : NULL,
-                         .png = png, .stop = &w.stop,
-                         .lyapunov = lyapunov, .lyapunov_transient = transient,
-                         .on_sample = out ? NULL : keep_sample, .sample_ctx = &buf,
-                         .progress = run_progress, .ctx = &w};
-  afsim_run_result res;
-  Py_BEGIN_ALLOW_THREADS;
-  st = afsim_simulate(cfg, &opts, &res, &err);
-  if (st == AFSIM_OK && res.output[0]) st = afsim_figures2d_write(res.output, cfg, png, &err);
-  Py_END_ALLOW_THREADS;
-  Py_XDECREF(out_bytes);
-  Py_XDECREF(png_bytes);
-  PyObject *result = NULL;
-  if (st == AFSIM_INTERRUPTED) {
-    if (!afpy_watch_reraise(&w)) afpy_raise(&err);
-  } else if (afpy_watch_reraise(&w)) {
-    /* a progress function that raised after the run had finished its last step */
-  } else if (st == AFSIM_OK || st == AFSIM_ERR_RUN) {
-    result = out ? read_run(res.output) : memory_run(cfg, &buf, &res, lyapunov);
-    if (result && st == AFSIM_ERR_RUN) {
-      PyObject *exc = PyObject_CallFunction(afpy_RunError, "s", err.msg);
-      if (exc) {
-        PyObject_SetAttrString(exc, "partial", result);
-        PyErr_SetObject(afpy_RunError, exc);
-        Py_DECREF(exc);
-      }
-      Py_CLEAR(result);
-    } else if (result) {
-      PyObject *r = PyDict_New();
-      if (r && afpy_set(r, "samples", PyLong_FromLong(res.samples)) == 0 &&
-          afpy_set(r, "h_min", PyFloat_FromDouble(res.stats.h_min)) == 0 &&
-          afpy_set(r, "h_max", PyFloat_FromDouble(res.stats.h_max)) == 0)
-        afpy_set(result, "stats", r);
-      else
-        Py_XDECREF(r);
+  return st == AFSIM_OK ? 1 : (afpy_raise(&err), 0);
+}
+
+/* What run returns for afsim_simulate's status st: the run (its file read back, or the samples
+ * kept in memory) with "stats"; RunError with .partial = the samples before a blow-up. */
+static PyObject *run_result(const afsim_config *cfg, afsim_status st, const afsim_error *err, afpy_watch *w,
+                            const sample_buffer *buf, const afsim_run_result *res, int lyapunov, int to_file) {
+  if (st == AFSIM_INTERRUPTED) return afpy_watch_reraise(w) ? NULL : afpy_raise(err);
+  if (afpy_watch_reraise(w)) return NULL; /* a progress function that raised after the run's last step */
+  if (st != AFSIM_OK && st != AFSIM_ERR_RUN) return afpy_raise(err);
+  PyObject *result = to_file ? read_run(res->output) : memory_run(cfg, buf, res, lyapunov);
+  if (result && st == AFSIM_ERR_RUN) {
+    PyObject *exc = PyObject_CallFunction(afpy_RunError, "s", err->msg);
+    if (exc) {
+      PyObject_SetAttrString(exc, "partial", result);
+      PyErr_SetObject(afpy_RunError, exc);
+      Py_DECREF(exc);
     }
-  } else {
-    afpy_raise(&err);
+    Py_CLEAR(result);
+  } else if (result) {
+    PyObject *r = PyDict_New();
+    int rc = 0;
+    afpy_put_long(r, "samples", res->samples, &rc);
+    afpy_put_double(r, "h_min", res->stats.h_min, &rc);
+    afpy_put_double(r, "h_max", res->stats.h_max, &rc);
+    afpy_put(result, "stats", r, &rc);
+    if (rc) Py_CLEAR(result);
   }
-  free(buf.t);
-  free(buf.A);
-  free(buf.Iv);
+  return result;
+}
+
+/* run(cfg, output=None, progress=None, lyapunov=False, png=None, lyapunov_transient=0,
+ * resume=None) -> dict (see read_run). A blow-up raises RunError with .partial = the samples
+ * before it. */
+static PyObject *run(PyObject *self, PyObject *args, PyObject *kw) {
+  (void)self;
+  afpy_config *c;
+  const char *out = NULL, *png = NULL, *resume = NULL;
+  PyObject *progress = Py_None, *result = NULL;
+  int lyapunov = 0;
+  double transient = 0;
+  afpy_args keep;
+  const afpy_arg spec[] = {{"cfg", AFPY_ARG_CONFIG, &c},
+                           {"output", AFPY_ARG_PATH_OR_NONE, &out},
+                           {"progress", AFPY_ARG_OBJECT, &progress},
+                           {"lyapunov", AFPY_ARG_BOOL, &lyapunov},
+                           {"png", AFPY_ARG_PATH_OR_NONE, &png},
+                           {"lyapunov_transient", AFPY_ARG_DOUBLE, &transient},
+                           {"resume", AFPY_ARG_PATH_OR_NONE, &resume}};
+  if (!AFPY_PARSE(args, kw, spec, 1, &keep)) return NULL;
+  const afsim_config *cfg = &c->cfg;
+  if (resume) out = resume; /* a resumed run appends to its file */
+  if (!png) png = out ? cfg->output.png : ""; /* the configuration's output.png, as the command without --png */
+  if (progress != Py_None && !PyCallable_Check(progress))
+    PyErr_SetString(PyExc_TypeError, "progress must be callable as progress(t, T)");
+  else if (run_checks(cfg, out, png)) {
+    afpy_watch w;
+    afpy_watch_init(&w, progress);
+    sample_buffer buf = {0};
+    afsim_run_opts opts = {.output = out, .no_file = out == NULL, .resume = resume, .png = png, .stop = &w.stop,
+                           .lyapunov = lyapunov, .lyapunov_transient = transient,
+                           .on_sample = out ? NULL : keep_sample, .sample_ctx = &buf,
+                           .progress = run_progress, .ctx = &w};
+    afsim_run_result res;
+    afsim_error err;
+    afsim_status st;
+    Py_BEGIN_ALLOW_THREADS;
+    st = afsim_simulate(cfg, &opts, &res, &err);
+    if (st == AFSIM_OK && res.output[0]) st = afsim_figures2d_write(res.output, cfg, png, &err);
+    Py_END_ALLOW_THREADS;
+    result = run_result(cfg, st, &err, &w, &buf, &res, lyapunov, out != NULL);
+    free(buf.t);
+    free(buf.A);
+    free(buf.Iv);
+  }
+  afpy_args_release(&keep);
   return result;
 }
 
 /* stored_config(path): the resolved INI text stored in a run file (PATH or PATH.part). */
-static PyObject *stored_config(PyObject *self, PyObject *arg) {
-  (void)self;
-  PyObject *bytes = NULL;
-  if (!PyUnicode_FSConverter(arg, &bytes)) return NULL;
-  const char *path = PyBytes_AS_STRING(bytes);
-  char part[AFSIM_PATH_LEN + 8];
-  if (access(path, F_OK) != 0 && snprintf(part, sizeof part, "%s.part", path) < (int)sizeof part &&
-      access(part, F_OK) == 0)
-    path = part;
+static PyObject *stored_ini(const char *path) {
   afsim_runreader *r;
   afsim_error err;
-  PyObject *text = NULL;
-  if (afsim_runreader_open(&r, path, &err) != AFSIM_OK) {
-    afpy_raise(&err);
-  } else {
-    char *ini = afsim_config_to_ini(afsim_runreader_config(r));
-    afsim_runreader_close(r);
-    text = ini ? PyUnicode_FromString(ini) : PyErr_NoMemory();
-    free(ini);
-  }
-  Py_DECREF(bytes);
+  if (afsim_runreader_open(&r, path, &err) != AFSIM_OK) return afpy_raise(&err);
+  char *ini = afsim_config_to_ini(afsim_runreader_config(r));
+  afsim_runreader_close(r);
+  PyObject *text = ini ? PyUnicode_FromString(ini) : PyErr_NoMemory();
+  free(ini);
   return text;
+}
+static PyObject *stored_config(PyObject *self, PyObject *arg) {
+  (void)self;
+  return on_run_file(arg, stored_ini);
 }
 
 static PyObject *version(PyObject *self, PyObject *unused) {
@@ -564,6 +559,7 @@ static PyMethodDef module_methods[] = {
     {"write_run", afpy_write_run, METH_VARARGS, "write_run(path, cfg, t, A, I, attrs)"},
     {"key_table", key_table, METH_NOARGS, "key_table(): [(section, key, type, default, help)]"},
     {"version", version, METH_NOARGS, "version(): the library version"},
+    {"measures", afpy_measures, METH_NOARGS, "measures(): ([(name, bit, help)] of the measure table, --all's bits)"},
     {"lsa", (PyCFunction)(void (*)(void))afpy_lsa, METH_VARARGS | METH_KEYWORDS, "lsa(cfg, ...)"},
     {"boundary", (PyCFunction)(void (*)(void))afpy_boundary, METH_VARARGS | METH_KEYWORDS, "boundary(cfg, ...)"},
     {"phase", (PyCFunction)(void (*)(void))afpy_phase, METH_VARARGS | METH_KEYWORDS, "phase(cfg, ...)"},

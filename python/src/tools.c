@@ -1,9 +1,13 @@
 /* afsim._core: linear stability (lsa, boundary, phase), analysis of run files, Galerkin
  * models and sweeps. Each returns the dictionary of the command's --json output, under the
- * same names (app/cmd_*.c), plus the arrays the command writes to its files. */
+ * same names (app/cmd_*.c), plus the arrays the command writes to its files: through the
+ * library's report (afsim_analysis_report, afsim_resolution_report) where it has one, else
+ * from tables of the result's fields (build.c). Arguments are parsed by tables too. */
 #include "core.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -11,640 +15,402 @@
 #include "afsim/galerkin.h"
 #include "afsim/io.h"
 #include "afsim/lsa.h"
+#include "afsim/lsa_summary.h"
 #include "afsim/measures.h"
 #include "afsim/pde.h"
 #include "afsim/sweep.h"
 
-/* ---- small builders: each takes the value's reference, failures stick in *rc ---- */
+#define N_OF(table) (sizeof(table) / sizeof(table)[0])
 
-static void put(PyObject *d, const char *key, PyObject *v, int *rc) {
-  if (*rc) {
-    Py_XDECREF(v);
-    return;
-  }
-  *rc = afpy_set(d, key, v);
-}
-static void put_d(PyObject *d, const char *key, double v, int *rc) { put(d, key, PyFloat_FromDouble(v), rc); }
-static void put_l(PyObject *d, const char *key, long long v, int *rc) { put(d, key, PyLong_FromLongLong(v), rc); }
-static void put_s(PyObject *d, const char *key, const char *v, int *rc) {
-  put(d, key, v ? PyUnicode_FromString(v) : (Py_INCREF(Py_None), Py_None), rc);
-}
-static void put_b(PyObject *d, const char *key, int v, int *rc) { put(d, key, PyBool_FromLong(v), rc); }
-static void put_none(PyObject *d, const char *key, int *rc) { put(d, key, (Py_INCREF(Py_None), Py_None), rc); }
-static void put_arr(PyObject *d, const char *key, size_t n, const double *v, int *rc) {
-  npy_intp dims[1] = {(npy_intp)n};
-  put(d, key, afpy_doubles(1, dims, v), rc);
-}
-static PyObject *finish(PyObject *d, int rc) {
-  if (rc) {
-    Py_XDECREF(d);
-    return NULL;
-  }
-  return d;
+/* Raise the library's input error (ConfigError) with the message fmt, ...: NULL. */
+static PyObject *input_error(const char *fmt, ...) {
+  char msg[AFSIM_MSG_LEN];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  afsim_error err;
+  afsim_error_set(&err, AFSIM_ERR_INPUT, "%s", msg);
+  return afpy_raise(&err);
 }
 
-/* An afsim_report_sink that builds nested dicts: the library's reports (here the resolution
- * record) under the names `afsim analyze --json` prints. */
-typedef struct dict_sink {
-  PyObject *stack[8]; /* borrowed: each is held by its parent, the first by the caller */
-  int depth, rc;
-} dict_sink;
-static void ds_begin(void *ctx, const char *key) {
-  dict_sink *s = ctx;
-  PyObject *d = s->rc || s->depth >= 8 ? NULL : PyDict_New();
-  if (!d) {
-    s->rc = -1;
-    return;
-  }
-  PyObject *parent = s->stack[s->depth - 1];
-  if (PyDict_SetItemString(parent, key, d) != 0) s->rc = -1;
-  else s->stack[s->depth++] = d;
-  Py_DECREF(d);
-}
-static void ds_end(void *ctx) {
-  dict_sink *s = ctx;
-  if (!s->rc && s->depth > 1) s->depth--;
-}
-static void ds_number(void *ctx, const char *key, double v) {
-  dict_sink *s = ctx;
-  put_d(s->stack[s->depth - 1], key, v, &s->rc);
-}
-static void ds_integer(void *ctx, const char *key, long long v) {
-  dict_sink *s = ctx;
-  put_l(s->stack[s->depth - 1], key, v, &s->rc);
-}
-static void ds_text(void *ctx, const char *key, const char *v) {
-  dict_sink *s = ctx;
-  put_s(s->stack[s->depth - 1], key, v, &s->rc);
-}
-static void ds_numbers(void *ctx, const char *key, size_t n, const double *v) {
-  dict_sink *s = ctx;
-  put_arr(s->stack[s->depth - 1], key, n, v, &s->rc);
-}
+static const char *const h5_suffix[] = {".h5", NULL};
 
-/* d["resolution"]: the run file's resolution record, as afsim analyze reports it. */
-static int add_resolution(PyObject *d, const char *path) {
-  afsim_resolution_summary ri;
-  afsim_resolution_read(path, &ri);
-  dict_sink ds = {.stack = {d}, .depth = 1};
-  afsim_report_sink sink = {&ds, ds_begin, ds_end, ds_number, ds_integer, ds_text, ds_numbers};
-  afsim_resolution_report(&ri, &sink);
-  return ds.rc;
-}
+/* ---- the mode options of lsa, boundary, phase ---- */
 
-/* Optional str/path argument: NULL for None. Returns 0 on a type error. */
-static int opt_path(PyObject *o, PyObject **bytes) {
-  *bytes = NULL;
-  if (!o || o == Py_None) return 1;
-  return PyUnicode_FSConverter(o, bytes);
-}
-#define PATH_OF(b) ((b) ? PyBytes_AS_STRING(b) : NULL)
+typedef struct mode_opts {
+  int nmax, nk;
+  double kmax;
+  const char *rule;
+} mode_opts;
+#define MODE_ARGS(mo)                                                                                            \
+  {"nmax", AFPY_ARG_INT, &(mo).nmax}, {"kmax", AFPY_ARG_DOUBLE, &(mo).kmax}, {"nk", AFPY_ARG_INT, &(mo).nk}, \
+      {"rule", AFPY_ARG_STR_OR_NONE, &(mo).rule}
 
-/* The problem of cfg with the mode options of lsa, boundary, phase. 0 with an exception set on failure. */
-static int make_problem(const afsim_config *cfg, int nmax, double kmax, int nk, const char *rule_name,
-                        afsim_lsa_problem *pb) {
+/* The problem of cfg with the mode options (check: also afsim_lsa_problem_check). 0 with an
+ * exception set on failure. */
+static int make_problem(const afsim_config *cfg, const mode_opts *mo, int check, afsim_lsa_problem *pb) {
   afsim_error err;
   afsim_lsa_rule rule = AFSIM_LSA_RULE_LEADING;
-  if (rule_name && afsim_lsa_rule_parse(rule_name, &rule, &err) != AFSIM_OK) return afpy_raise(&err), 0;
-  if (nmax < 0 || kmax < 0 || nk < 0 || (nk == 1)) {
-    afsim_error_set(&err, AFSIM_ERR_INPUT, "nmax, kmax must be positive and continuous >= 2");
-    return afpy_raise(&err), 0;
-  }
+  if (mo->rule && afsim_lsa_rule_parse(mo->rule, &rule, &err) != AFSIM_OK) return afpy_raise(&err), 0;
+  if (check && (mo->nmax < 0 || mo->kmax < 0 || mo->nk < 0 || mo->nk == 1))
+    return input_error("nmax, kmax must be positive and continuous >= 2"), 0;
   afsim_lsa_problem_from_config(pb, cfg);
   pb->rule = rule;
-  if (afsim_lsa_problem_set_modes(pb, nmax, kmax, nk, &err) != AFSIM_OK ||
-      afsim_lsa_problem_check(pb, &err) != AFSIM_OK)
+  if (afsim_lsa_problem_set_modes(pb, mo->nmax, mo->kmax, mo->nk, &err) != AFSIM_OK ||
+      (check && afsim_lsa_problem_check(pb, &err) != AFSIM_OK))
     return afpy_raise(&err), 0;
   return 1;
 }
 
-#define MODE_KWS "nmax", "kmax", "nk", "rule"
-
 /* ---- lsa ---- */
 
-static PyObject *analytic_dict(const afsim_lsa_problem *pb) {
-  afsim_lsa_analytic an;
-  double kappa = afsim_lsa_kappa(pb);
-  afsim_lsa_analytic_eval(&pb->model, kappa, &an);
-  afsim_lsa_class oc;
-  int on, om;
-  double onset = afsim_lsa_pe_onset(pb, &oc, &on, &om);
+#define SUMMARY(key, kind, member) AFPY_FIELD(key, kind, afsim_lsa_summary, member)
+#define SUMMARY_D(member) SUMMARY(#member, AFPY_DOUBLE, member)
+static const afpy_field analytic_fields[] = {
+    SUMMARY_D(kappa), SUMMARY_D(s), SUMMARY_D(k2max_trace), SUMMARY_D(kmax_trace), SUMMARY_D(trace_max),
+    SUMMARY_D(pe_c_trace), SUMMARY_D(k_c_trace), SUMMARY_D(pe_c_det), SUMMARY_D(k_c_det), SUMMARY_D(pe_c),
+    SUMMARY("pe_c_class", AFPY_LSA_CLASS, pe_c_class), SUMMARY("det_always_positive", AFPY_BOOL, det_always_positive),
+    SUMMARY_D(pe_eq13), SUMMARY_D(pe_onset_modes),
+    AFPY_FIELD_IF_FINITE("pe_onset_class", AFPY_LSA_CLASS, afsim_lsa_summary, pe_onset_class, pe_onset_modes),
+    AFPY_FIELD_IF_FINITE("pe_onset_n", AFPY_INT, afsim_lsa_summary, pe_onset_n, pe_onset_modes)};
+
+#define POINT(key, kind, member) AFPY_FIELD(key, kind, afsim_lsa_point, member)
+static const afpy_field leading_fields[] = {POINT("n", AFPY_INT, n), POINT("m", AFPY_INT, m),
+                                            POINT("k", AFPY_DOUBLE, k), POINT("re", AFPY_DOUBLE, growth),
+                                            POINT("im", AFPY_DOUBLE, frequency)};
+static const afpy_field class_field[] = {POINT("class", AFPY_LSA_CLASS, cls)}; /* then "rule" */
+static const afpy_field point_fields[] = {
+    POINT("class_leading", AFPY_LSA_CLASS, cls_leading), POINT("class_any_oscillatory", AFPY_LSA_CLASS, cls_any),
+    POINT("growing", AFPY_INT, growing), POINT("growing_real", AFPY_INT, growing_real),
+    POINT("growing_complex", AFPY_INT, growing_complex),
+    POINT("real_growing_while_leading_complex", AFPY_BOOL, mixed)};
+static const afpy_column mode_columns[] = {{"n", AFPY_I64_INT, offsetof(afsim_lsa_mode, n), 1},
+                                           {"m", AFPY_I64_INT, offsetof(afsim_lsa_mode, m), 1},
+                                           {"k", AFPY_F64, offsetof(afsim_lsa_mode, k), 1},
+                                           {"re", AFPY_F64, offsetof(afsim_lsa_mode, re), 2},
+                                           {"im", AFPY_F64, offsetof(afsim_lsa_mode, im), 2}};
+
+/* A new dict of the table's fields of base. */
+static PyObject *fields_dict(const void *base, const afpy_field *f, size_t n) {
   PyObject *d = PyDict_New();
-  int rc = d ? 0 : -1;
-  if (!d) return NULL;
-  put_d(d, "kappa", kappa, &rc);
-  put_d(d, "s", an.s, &rc);
-  put_d(d, "k2max_trace", an.k2max, &rc);
-  put_d(d, "kmax_trace", sqrt(an.k2max), &rc);
-  put_d(d, "trace_max", an.trace_max, &rc);
-  put_d(d, "pe_c_trace", an.pe_trace, &rc);
-  put_d(d, "k_c_trace", sqrt(an.k2_trace), &rc);
-  put_d(d, "pe_c_det", an.pe_det, &rc);
-  put_d(d, "k_c_det", sqrt(an.k2_det), &rc);
-  put_d(d, "pe_c", an.pe_c, &rc);
-  put_s(d, "pe_c_class", afsim_lsa_class_name(an.first_class), &rc);
-  put_b(d, "det_always_positive", an.det_positive, &rc);
-  put_d(d, "pe_eq13", an.pe_eq13, &rc);
-  put_d(d, "pe_onset_modes", onset, &rc);
-  put_s(d, "pe_onset_class", isfinite(onset) ? afsim_lsa_class_name(oc) : NULL, &rc);
-  if (isfinite(onset)) put_l(d, "pe_onset_n", on, &rc);
-  else put_none(d, "pe_onset_n", &rc);
-  return finish(d, rc);
+  return afpy_finish(d, afpy_put_fields(d, base, f, n));
 }
 
 PyObject *afpy_lsa(PyObject *self, PyObject *args, PyObject *kw) {
   (void)self;
-  static char *names[] = {"cfg", MODE_KWS, NULL};
   afpy_config *c;
-  int nmax = 0, nk = 0;
-  double kmax = 0;
-  const char *rule = NULL;
-  if (!PyArg_ParseTupleAndKeywords(args, kw, "O!|idiz", names, &afpy_config_type, &c, &nmax, &kmax, &nk, &rule))
-    return NULL;
+  mode_opts mo = {0};
+  afpy_args keep;
+  const afpy_arg spec[] = {{"cfg", AFPY_ARG_CONFIG, &c}, MODE_ARGS(mo)};
   afsim_lsa_problem pb;
-  if (!make_problem(&c->cfg, nmax, kmax, nk, rule, &pb)) return NULL;
+  if (!AFPY_PARSE(args, kw, spec, 1, &keep) || !make_problem(&c->cfg, &mo, 1, &pb)) return NULL;
   size_t nm = afsim_lsa_mode_count(&pb);
   afsim_lsa_mode *modes = malloc((nm ? nm : 1) * sizeof *modes);
   if (!modes) return PyErr_NoMemory();
   afsim_lsa_dispersion(&pb, modes);
   afsim_lsa_point pt;
   afsim_lsa_classify(&pb, &pt);
-  npy_intp d1[1] = {(npy_intp)nm}, d2[2] = {(npy_intp)nm, 2};
-  PyObject *n = PyArray_SimpleNew(1, d1, NPY_INT64), *m = PyArray_SimpleNew(1, d1, NPY_INT64);
-  PyObject *k = PyArray_SimpleNew(1, d1, NPY_DOUBLE), *re = PyArray_SimpleNew(2, d2, NPY_DOUBLE);
-  PyObject *im = PyArray_SimpleNew(2, d2, NPY_DOUBLE);
-  PyObject *md = PyDict_New(), *lead = PyDict_New(), *d = PyDict_New();
-  int rc = n && m && k && re && im && md && lead && d ? 0 : -1;
-  if (!rc)
-    for (size_t i = 0; i < nm; i++) {
-      ((long long *)PyArray_DATA((PyArrayObject *)n))[i] = modes[i].n;
-      ((long long *)PyArray_DATA((PyArrayObject *)m))[i] = modes[i].m;
-      ((double *)PyArray_DATA((PyArrayObject *)k))[i] = modes[i].k;
-      for (int b = 0; b < 2; b++) {
-        ((double *)PyArray_DATA((PyArrayObject *)re))[2 * i + b] = modes[i].re[b];
-        ((double *)PyArray_DATA((PyArrayObject *)im))[2 * i + b] = modes[i].im[b];
-      }
-    }
+  afsim_lsa_summary sum;
+  afsim_lsa_summarize(&pb, &sum);
+  PyObject *d = PyDict_New(), *md = PyDict_New();
+  int rc = afpy_put_columns(md, modes, sizeof *modes, nm, mode_columns, N_OF(mode_columns));
   free(modes);
-  put(md ? md : d, "n", n, &rc);
-  put(md ? md : d, "m", m, &rc);
-  put(md ? md : d, "k", k, &rc);
-  put(md ? md : d, "re", re, &rc);
-  put(md ? md : d, "im", im, &rc);
-  if (lead) {
-    put_l(lead, "n", pt.n, &rc);
-    put_l(lead, "m", pt.m, &rc);
-    put_d(lead, "k", pt.k, &rc);
-    put_d(lead, "re", pt.growth, &rc);
-    put_d(lead, "im", pt.frequency, &rc);
-  }
-  if (!d) {
-    Py_XDECREF(md);
-    Py_XDECREF(lead);
-    return NULL;
-  }
-  put(d, "modes", md, &rc);
-  put(d, "leading", lead, &rc);
-  put_s(d, "class", afsim_lsa_class_name(pt.cls), &rc);
-  put_s(d, "rule", afsim_lsa_rule_name(pb.rule), &rc);
-  put_s(d, "class_leading", afsim_lsa_class_name(pt.cls_leading), &rc);
-  put_s(d, "class_any_oscillatory", afsim_lsa_class_name(pt.cls_any), &rc);
-  put_l(d, "growing", pt.growing, &rc);
-  put_l(d, "growing_real", pt.growing_real, &rc);
-  put_l(d, "growing_complex", pt.growing_complex, &rc);
-  put_b(d, "real_growing_while_leading_complex", pt.mixed, &rc);
-  put(d, "analytic", rc ? NULL : analytic_dict(&pb), &rc);
-  return finish(d, rc);
+  afpy_put(d, "modes", md, &rc);
+  afpy_put(d, "leading", fields_dict(&pt, leading_fields, N_OF(leading_fields)), &rc);
+  if (!rc) rc = AFPY_PUT_FIELDS(d, &pt, class_field);
+  afpy_put_text(d, "rule", afsim_lsa_rule_name(pb.rule), &rc);
+  if (!rc) rc = AFPY_PUT_FIELDS(d, &pt, point_fields);
+  afpy_put(d, "analytic", fields_dict(&sum, analytic_fields, N_OF(analytic_fields)), &rc);
+  return afpy_finish(d, rc);
 }
 
 /* ---- boundary ---- */
 
-static void boundary_fields(PyObject *d, const afsim_lsa_boundary *b, int *rc) {
-  put_d(d, "stable_to_unstable", b->stable_to_unstable, rc);
-  put_s(d, "first_unstable_class",
-        isfinite(b->stable_to_unstable) ? afsim_lsa_class_name(b->first_unstable_class) : NULL, rc);
-  put_d(d, "oscillatory_to_stationary", b->oscillatory_to_stationary, rc);
+#define BOUNDARY(key, kind, member) AFPY_FIELD(key, kind, afsim_lsa_boundary, member)
+static const afpy_field boundary_fields[] = {
+    BOUNDARY("stable_to_unstable", AFPY_DOUBLE, stable_to_unstable),
+    AFPY_FIELD_IF_FINITE("first_unstable_class", AFPY_LSA_CLASS, afsim_lsa_boundary, first_unstable_class,
+                         stable_to_unstable),
+    BOUNDARY("oscillatory_to_stationary", AFPY_DOUBLE, oscillatory_to_stationary)};
+static const afpy_field pe_fields[] = {SUMMARY_D(pe_onset_modes), SUMMARY("pe_c_continuous", AFPY_DOUBLE, pe_c),
+                                       SUMMARY_D(pe_eq13)};
+#define FIT(key, kind, member) AFPY_FIELD(key, kind, afsim_lsa_fit, member)
+static const afpy_field fit_fields[] = {
+    FIT("points", AFPY_INT, points), FIT("intercept", AFPY_DOUBLE, intercept), FIT("slope", AFPY_DOUBLE, slope),
+    FIT("rms", AFPY_DOUBLE, rms), FIT("slope_through_origin", AFPY_DOUBLE, slope_origin),
+    FIT("rms_through_origin", AFPY_DOUBLE, rms_origin)};
+#define SEARCH(key, kind, member) AFPY_FIELD(key, kind, afsim_lsa_search, member)
+static const afpy_field search_fields[] = {SEARCH("from", AFPY_DOUBLE, from), SEARCH("to", AFPY_DOUBLE, to),
+                                           SEARCH("tol", AFPY_DOUBLE, tol), SEARCH("scan", AFPY_INT, scan)};
+
+/* The search of vary over [lo, hi] (both None: Pe's default range), as the command checks it. */
+static int boundary_search(const char *vary, PyObject *lo, PyObject *hi, afsim_lsa_search *s, const char **name) {
+  afsim_error err;
+  if (afsim_lsa_param_lookup(vary, &s->param, name, &err) != AFSIM_OK) return afpy_raise(&err), 0;
+  if ((lo == Py_None) != (hi == Py_None)) return input_error("give both ends of the range"), 0;
+  if (lo == Py_None && s->param != AFSIM_LSA_PE)
+    return input_error("--vary %s needs --from and --to (only Pe has a default range)", *name), 0;
+  s->from = lo == Py_None ? 0 : PyFloat_AsDouble(lo);
+  s->to = hi == Py_None ? 200 : PyFloat_AsDouble(hi);
+  if (PyErr_Occurred()) return 0;
+  if (!(s->from < s->to)) {
+    afsim_error_set(&err, AFSIM_ERR_INPUT, "--from %g --to %g: need from < to", s->from, s->to);
+    return afpy_raise(&err), 0;
+  }
+  if (s->scan < 1 || !(s->tol > 0)) return input_error("scan must be >= 1 and tol > 0"), 0;
+  return 1;
 }
 
-static PyObject *fit_dict(const afsim_lsa_fit *f) {
+static PyObject *boundary_dict(const afsim_lsa_problem *pb, const afsim_lsa_search *s, const char *vary_name,
+                               const afsim_lsa_boundary_scan *sc) {
   PyObject *d = PyDict_New();
-  if (!d) return NULL;
   int rc = 0;
-  put_l(d, "points", f->points, &rc);
-  put_d(d, "intercept", f->intercept, &rc);
-  put_d(d, "slope", f->slope, &rc);
-  put_d(d, "rms", f->rms, &rc);
-  put_d(d, "slope_through_origin", f->slope_origin, &rc);
-  put_d(d, "rms_through_origin", f->rms_origin, &rc);
-  return finish(d, rc);
+  afpy_put_text(d, "vary", vary_name, &rc);
+  const char *along = sc->along >= 0 ? afsim_lsa_param_name((afsim_lsa_param)sc->along) : NULL;
+  if (!along) {
+    if (!rc) rc = AFPY_PUT_FIELDS(d, sc->b, boundary_fields);
+    if (!rc && s->param == AFSIM_LSA_PE) { /* the exact closed forms beside the root-finding */
+      afsim_lsa_summary sum;
+      afsim_lsa_summarize(pb, &sum);
+      rc = AFPY_PUT_FIELDS(d, &sum, pe_fields);
+    }
+  } else {
+    afpy_put_text(d, "along", along, &rc);
+    PyObject *recs = PyList_New(0), *fits = PyDict_New();
+    for (size_t i = 0; i < sc->count && !rc; i++) {
+      PyObject *e = PyDict_New();
+      afpy_put_double(e, along, sc->values[i], &rc);
+      if (!rc) rc = AFPY_PUT_FIELDS(e, &sc->b[i], boundary_fields);
+      if (!rc) rc = PyList_Append(recs, e);
+      Py_XDECREF(e);
+    }
+    afpy_put(d, "records", recs, &rc);
+    afpy_put(fits, "stable_to_unstable", fields_dict(&sc->fit_stable, fit_fields, N_OF(fit_fields)), &rc);
+    afpy_put(fits, "oscillatory_to_stationary", fields_dict(&sc->fit_oscillatory, fit_fields, N_OF(fit_fields)),
+             &rc);
+    afpy_put(d, "fits", fits, &rc);
+  }
+  if (!rc) rc = AFPY_PUT_FIELDS(d, s, search_fields);
+  afpy_put_text(d, "rule", afsim_lsa_rule_name(pb->rule), &rc);
+  afpy_put_long(d, "modes", (long long)afsim_lsa_mode_count(pb), &rc);
+  afpy_put_long(d, "evaluations", sc->evaluations, &rc);
+  afpy_put_double(d, "wall_s", sc->wall_s, &rc);
+  return afpy_finish(d, rc);
 }
 
 PyObject *afpy_boundary(PyObject *self, PyObject *args, PyObject *kw) {
   (void)self;
-  static char *names[] = {"cfg", "vary", "lo", "hi", "along", "scan", "tol", MODE_KWS, NULL};
   afpy_config *c;
-  const char *vary, *along_spec = NULL, *rule = NULL;
+  const char *vary, *along_spec = NULL, *vary_name;
   PyObject *lo = Py_None, *hi = Py_None;
-  int scan = 200, nmax = 0, nk = 0;
-  double tol = 1e-8, kmax = 0;
-  if (!PyArg_ParseTupleAndKeywords(args, kw, "O!s|OOzidid" "iz", names, &afpy_config_type, &c, &vary, &lo, &hi,
-                                   &along_spec, &scan, &tol, &nmax, &kmax, &nk, &rule))
-    return NULL;
-  afsim_error err;
-  afsim_lsa_search s = {.scan = scan, .tol = tol};
-  const char *vary_name;
-  if (afsim_lsa_param_lookup(vary, &s.param, &vary_name, &err) != AFSIM_OK) return afpy_raise(&err);
-  if ((lo == Py_None) != (hi == Py_None)) {
-    afsim_error_set(&err, AFSIM_ERR_INPUT, "give both ends of the range");
-    return afpy_raise(&err);
-  }
-  if (lo == Py_None) {
-    if (s.param != AFSIM_LSA_PE) {
-      afsim_error_set(&err, AFSIM_ERR_INPUT, "--vary %s needs --from and --to (only Pe has a default range)",
-                      vary_name);
-      return afpy_raise(&err);
-    }
-    s.from = 0;
-    s.to = 200;
-  } else {
-    s.from = PyFloat_AsDouble(lo);
-    s.to = PyFloat_AsDouble(hi);
-    if (PyErr_Occurred()) return NULL;
-  }
-  if (!(s.from < s.to)) {
-    afsim_error_set(&err, AFSIM_ERR_INPUT, "--from %g --to %g: need from < to", s.from, s.to);
-    return afpy_raise(&err);
-  }
-  if (scan < 1 || !(tol > 0)) {
-    afsim_error_set(&err, AFSIM_ERR_INPUT, "scan must be >= 1 and tol > 0");
-    return afpy_raise(&err);
-  }
+  afsim_lsa_search s = {.scan = 200, .tol = 1e-8};
+  mode_opts mo = {0};
+  afpy_args keep;
+  const afpy_arg spec[] = {{"cfg", AFPY_ARG_CONFIG, &c},   {"vary", AFPY_ARG_STR, &vary},
+                           {"lo", AFPY_ARG_OBJECT, &lo},   {"hi", AFPY_ARG_OBJECT, &hi},
+                           {"along", AFPY_ARG_STR_OR_NONE, &along_spec}, {"scan", AFPY_ARG_INT, &s.scan},
+                           {"tol", AFPY_ARG_DOUBLE, &s.tol}, MODE_ARGS(mo)};
+  if (!AFPY_PARSE(args, kw, spec, 2, &keep) || !boundary_search(vary, lo, hi, &s, &vary_name)) return NULL;
   afsim_lsa_axis along = {0};
-  const char *along_name = NULL;
-  if (along_spec) {
-    if (afsim_lsa_axis_parse(along_spec, &along, &err) != AFSIM_OK) return afpy_raise(&err);
-    along_name = afsim_lsa_param_name(along.param);
-    if (along.param == s.param) {
-      afsim_error_set(&err, AFSIM_ERR_INPUT, "--along %s: the same parameter as --vary", along_name);
-      return afpy_raise(&err);
-    }
-  }
+  afsim_error err;
+  if (along_spec && afsim_lsa_axis_parse(along_spec, &along, &err) != AFSIM_OK) return afpy_raise(&err);
+  if (along_spec && along.param == s.param)
+    return input_error("--along %s: the same parameter as --vary", afsim_lsa_param_name(along.param));
   afsim_lsa_problem pb;
-  afsim_lsa_rule r = AFSIM_LSA_RULE_LEADING;
-  if (rule && afsim_lsa_rule_parse(rule, &r, &err) != AFSIM_OK) return afpy_raise(&err);
-  afsim_lsa_problem_from_config(&pb, &c->cfg);
-  pb.rule = r;
-  if (afsim_lsa_problem_set_modes(&pb, nmax, kmax, nk, &err) != AFSIM_OK) return afpy_raise(&err);
-  size_t count = along_spec ? (size_t)along.count : 1;
-  double *values = malloc(count * sizeof *values);
-  afsim_lsa_boundary *b = malloc(count * sizeof *b);
-  if (!values || !b) {
-    free(values);
-    free(b);
-    return PyErr_NoMemory();
-  }
-  for (size_t i = 0; i < count; i++) /* the CLI's axis values */
-    values[i] = !along_spec ? NAN
-                : (int)i == along.count - 1 ? along.stop
-                                            : along.start + (along.stop - along.start) * (double)i / (along.count - 1);
-  afsim_lsa_fit fs, fo;
+  if (!make_problem(&c->cfg, &mo, 0, &pb)) return NULL;
+  afsim_lsa_boundary_scan sc;
   afsim_status st;
-  double t0 = afsim_wall_time();
   Py_BEGIN_ALLOW_THREADS;
-  if (along_spec) st = afsim_lsa_continue_boundary(&pb, &s, along.param, count, values, b, &fs, &fo, &err);
-  else st = afsim_lsa_find_boundary(&pb, &s, b, &err);
+  st = afsim_lsa_boundary_scan_run(&pb, &s, along_spec ? &along : NULL, &sc, &err);
   Py_END_ALLOW_THREADS;
-  double wall = afsim_wall_time() - t0;
-  PyObject *d = NULL;
-  if (st != AFSIM_OK) {
-    afpy_raise(&err);
-    goto out;
-  }
-  d = PyDict_New();
-  int rc = d ? 0 : -1;
-  if (!d) goto out;
-  long evals = 0;
-  for (size_t i = 0; i < count; i++) evals += b[i].evaluations;
-  put_s(d, "vary", vary_name, &rc);
-  if (!along_spec) {
-    boundary_fields(d, b, &rc);
-    if (s.param == AFSIM_LSA_PE) {
-      afsim_lsa_analytic an;
-      afsim_lsa_analytic_eval(&pb.model, afsim_lsa_kappa(&pb), &an);
-      put_d(d, "pe_onset_modes", afsim_lsa_pe_onset(&pb, NULL, NULL, NULL), &rc);
-      put_d(d, "pe_c_continuous", an.pe_c, &rc);
-      put_d(d, "pe_eq13", an.pe_eq13, &rc);
-    }
-  } else {
-    put_s(d, "along", along_name, &rc);
-    PyObject *recs = PyList_New((Py_ssize_t)count);
-    for (size_t i = 0; recs && i < count && !rc; i++) {
-      PyObject *e = PyDict_New();
-      if (!e) {
-        rc = -1;
-        break;
-      }
-      put_d(e, along_name, values[i], &rc);
-      boundary_fields(e, &b[i], &rc);
-      PyList_SET_ITEM(recs, (Py_ssize_t)i, e);
-    }
-    put(d, "records", recs, &rc);
-    PyObject *fits = PyDict_New();
-    if (fits) {
-      put(fits, "stable_to_unstable", fit_dict(&fs), &rc);
-      put(fits, "oscillatory_to_stationary", fit_dict(&fo), &rc);
-    }
-    put(d, "fits", fits, &rc);
-  }
-  put_d(d, "from", s.from, &rc);
-  put_d(d, "to", s.to, &rc);
-  put_d(d, "tol", s.tol, &rc);
-  put_l(d, "scan", s.scan, &rc);
-  put_s(d, "rule", afsim_lsa_rule_name(pb.rule), &rc);
-  put_l(d, "modes", (long long)afsim_lsa_mode_count(&pb), &rc);
-  put_l(d, "evaluations", evals, &rc);
-  put_d(d, "wall_s", wall, &rc);
-  d = finish(d, rc);
-out:
-  free(values);
-  free(b);
+  PyObject *d = st == AFSIM_OK ? boundary_dict(&pb, &s, vary_name, &sc) : afpy_raise(&err);
+  afsim_lsa_boundary_scan_free(&sc);
   return d;
 }
 
 /* ---- phase ---- */
 
-static PyObject *int8_array(size_t ny, size_t nx, const signed char *v) {
-  npy_intp dims[2] = {(npy_intp)ny, (npy_intp)nx};
-  PyObject *a = PyArray_SimpleNew(2, dims, NPY_INT8);
-  if (a) memcpy(PyArray_DATA((PyArrayObject *)a), v, ny * nx);
-  return a;
+#define PHASE_ARRAY(key, elem, member, n) AFPY_ARRAY(key, elem, 0, afsim_lsa_phase, member, n)
+#define PHASE_GRID(key, elem, member) AFPY_ARRAY2(key, elem, 0, afsim_lsa_phase, member, ny, nx)
+static const afpy_array phase_arrays[] = {
+    PHASE_ARRAY("x_values", AFPY_F64, x, nx),   PHASE_ARRAY("y_values", AFPY_F64, y, ny),
+    PHASE_GRID("class", AFPY_I8, cls),          PHASE_GRID("growth", AFPY_F64, growth),
+    PHASE_GRID("frequency", AFPY_F64, frequency), PHASE_GRID("mixed", AFPY_I8, mixed)};
+static const afpy_array phase_boundaries[] = {
+    PHASE_ARRAY("col_stable_unstable", AFPY_F64, col_stable, nx),
+    PHASE_ARRAY("col_oscillatory_stationary", AFPY_F64, col_oscillatory, nx),
+    PHASE_ARRAY("row_stable_unstable", AFPY_F64, row_stable, ny),
+    PHASE_ARRAY("row_oscillatory_stationary", AFPY_F64, row_oscillatory, ny)};
+static const afpy_field phase_fields[] = {AFPY_FIELD("nx", AFPY_SIZE, afsim_lsa_phase, nx),
+                                          AFPY_FIELD("ny", AFPY_SIZE, afsim_lsa_phase, ny)};
+
+static PyObject *phase_dict(const afsim_lsa_phase *ph, const afsim_lsa_problem *pb, const char *output,
+                            const char *png) {
+  PyObject *d = PyDict_New(), *counts = PyDict_New(), *bd = PyDict_New();
+  int rc = 0;
+  afpy_put_text(d, "x", afsim_lsa_param_name(ph->xa.param), &rc);
+  afpy_put_text(d, "y", afsim_lsa_param_name(ph->ya.param), &rc);
+  if (!rc) rc = AFPY_PUT_FIELDS(d, ph, phase_fields);
+  afpy_put_long(d, "modes", (long long)afsim_lsa_mode_count(pb), &rc);
+  afpy_put_text(d, "rule", afsim_lsa_rule_name(pb->rule), &rc);
+  for (int k = 0; k < 3; k++) afpy_put_long(counts, afsim_lsa_class_name((afsim_lsa_class)k), ph->counts[k], &rc);
+  afpy_put(d, "counts", counts, &rc);
+  afpy_put_long(d, "real_growing_while_leading_complex", ph->mixed_count, &rc);
+  afpy_put_text(d, "file", output, &rc);
+  afpy_put_text(d, "png", png, &rc);
+  afpy_put_double(d, "wall_s", ph->wall_s, &rc);
+  if (!rc) rc = AFPY_PUT_ARRAYS(d, ph, 0, phase_arrays);
+  if (!rc) rc = AFPY_PUT_ARRAYS(bd, ph, 0, phase_boundaries);
+  afpy_put(d, "boundary", bd, &rc);
+  return afpy_finish(d, rc);
 }
 
 PyObject *afpy_phase(PyObject *self, PyObject *args, PyObject *kw) {
   (void)self;
-  static char *names[] = {"cfg", "x", "y", "threads", "tol", "output", "png", MODE_KWS, NULL};
   afpy_config *c;
-  const char *xspec, *yspec, *rule = NULL;
-  int threads = 0, nmax = 0, nk = 0;
-  double tol = 1e-8, kmax = 0;
-  PyObject *out_o = Py_None, *png_o = Py_None, *out_b, *png_b;
-  if (!PyArg_ParseTupleAndKeywords(args, kw, "O!ss|idOOidiz", names, &afpy_config_type, &c, &xspec, &yspec, &threads,
-                                   &tol, &out_o, &png_o, &nmax, &kmax, &nk, &rule))
-    return NULL;
-  if (!opt_path(out_o, &out_b)) return NULL;
-  if (!opt_path(png_o, &png_b)) {
-    Py_XDECREF(out_b);
-    return NULL;
-  }
-  const char *output = PATH_OF(out_b), *png = PATH_OF(png_b);
+  const char *xspec, *yspec, *output = NULL, *png = NULL;
+  int threads = 0;
+  double tol = 1e-8;
+  mode_opts mo = {0};
+  afpy_args keep;
+  const afpy_arg spec[] = {{"cfg", AFPY_ARG_CONFIG, &c},         {"x", AFPY_ARG_STR, &xspec},
+                           {"y", AFPY_ARG_STR, &yspec},          {"threads", AFPY_ARG_INT, &threads},
+                           {"tol", AFPY_ARG_DOUBLE, &tol},       {"output", AFPY_ARG_PATH_OR_NONE, &output},
+                           {"png", AFPY_ARG_PATH_OR_NONE, &png}, MODE_ARGS(mo)};
+  if (!AFPY_PARSE(args, kw, spec, 3, &keep)) return NULL;
   afsim_error err;
-  afsim_status st = AFSIM_OK;
   afsim_lsa_axis xa, ya;
   afsim_lsa_problem pb;
   afsim_lsa_phase *ph = NULL;
   PyObject *d = NULL;
-  if (output && (!strrchr(output, '.') || strcmp(strrchr(output, '.'), ".h5")))
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "-o %s: the output must end in .h5", output);
-  else if (png && (!strrchr(png, '.') || (strcmp(strrchr(png, '.'), ".png") && strcmp(strrchr(png, '.'), ".svg") &&
-                                          strcmp(strrchr(png, '.'), ".pdf"))))
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--png %s: the figure must end in .png, .svg or .pdf", png);
-  else if (afsim_lsa_axis_parse(xspec, &xa, &err) != AFSIM_OK ||
-           afsim_lsa_axis_parse(yspec, &ya, &err) != AFSIM_OK)
-    st = AFSIM_ERR_INPUT;
-  if (st != AFSIM_OK) {
+  if (output && !afpy_has_suffix(output, h5_suffix)) input_error("-o %s: the output must end in .h5", output);
+  else if (png && !afpy_has_suffix(png, afpy_figure_suffixes))
+    input_error("--png %s: the figure must end in .png, .svg or .pdf", png);
+  else if (afsim_lsa_axis_parse(xspec, &xa, &err) != AFSIM_OK || afsim_lsa_axis_parse(yspec, &ya, &err) != AFSIM_OK)
     afpy_raise(&err);
-    goto out;
+  else if (make_problem(&c->cfg, &mo, 1, &pb)) {
+    afsim_status st;
+    Py_BEGIN_ALLOW_THREADS;
+    st = afsim_lsa_phase_compute(&pb, &xa, &ya, threads < 0 ? 0 : threads, tol, &ph, &err);
+    if (st == AFSIM_OK && output) st = afsim_lsa_phase_write(ph, &pb, &c->cfg, output, &err);
+    if (st == AFSIM_OK && png) st = afsim_lsa_phase_plot(ph, &pb, png, &err);
+    Py_END_ALLOW_THREADS;
+    d = st == AFSIM_OK ? phase_dict(ph, &pb, output, png) : afpy_raise(&err);
   }
-  if (!make_problem(&c->cfg, nmax, kmax, nk, rule, &pb)) goto out;
-  if (threads < 0) threads = 0;
-  Py_BEGIN_ALLOW_THREADS;
-  st = afsim_lsa_phase_compute(&pb, &xa, &ya, threads, tol, &ph, &err);
-  if (st == AFSIM_OK && output) st = afsim_lsa_phase_write(ph, &pb, &c->cfg, output, &err);
-  if (st == AFSIM_OK && png) st = afsim_lsa_phase_plot(ph, &pb, png, &err);
-  Py_END_ALLOW_THREADS;
-  if (st != AFSIM_OK) {
-    afpy_raise(&err);
-    goto out;
-  }
-  d = PyDict_New();
-  int rc = d ? 0 : -1;
-  if (!d) goto out;
-  put_s(d, "x", afsim_lsa_param_name(xa.param), &rc);
-  put_s(d, "y", afsim_lsa_param_name(ya.param), &rc);
-  put_l(d, "nx", (long long)ph->nx, &rc);
-  put_l(d, "ny", (long long)ph->ny, &rc);
-  put_l(d, "modes", (long long)afsim_lsa_mode_count(&pb), &rc);
-  put_s(d, "rule", afsim_lsa_rule_name(pb.rule), &rc);
-  PyObject *counts = PyDict_New();
-  for (int k = 0; counts && k < 3; k++) put_l(counts, afsim_lsa_class_name((afsim_lsa_class)k), ph->counts[k], &rc);
-  put(d, "counts", counts, &rc);
-  put_l(d, "real_growing_while_leading_complex", ph->mixed_count, &rc);
-  put_s(d, "file", output, &rc);
-  put_s(d, "png", png, &rc);
-  put_d(d, "wall_s", ph->wall_s, &rc);
-  put_arr(d, "x_values", ph->nx, ph->x, &rc);
-  put_arr(d, "y_values", ph->ny, ph->y, &rc);
-  npy_intp dims[2] = {(npy_intp)ph->ny, (npy_intp)ph->nx};
-  put(d, "class", int8_array(ph->ny, ph->nx, ph->cls), &rc);
-  put(d, "growth", afpy_doubles(2, dims, ph->growth), &rc);
-  put(d, "frequency", afpy_doubles(2, dims, ph->frequency), &rc);
-  put(d, "mixed", int8_array(ph->ny, ph->nx, ph->mixed), &rc);
-  PyObject *bd = PyDict_New();
-  if (bd) {
-    put_arr(bd, "col_stable_unstable", ph->nx, ph->col_stable, &rc);
-    put_arr(bd, "col_oscillatory_stationary", ph->nx, ph->col_oscillatory, &rc);
-    put_arr(bd, "row_stable_unstable", ph->ny, ph->row_stable, &rc);
-    put_arr(bd, "row_oscillatory_stationary", ph->ny, ph->row_oscillatory, &rc);
-  }
-  put(d, "boundary", bd, &rc);
-  d = finish(d, rc);
-out:
   if (ph) afsim_lsa_phase_free(ph);
-  Py_XDECREF(out_b);
-  Py_XDECREF(png_b);
+  afpy_args_release(&keep);
   return d;
 }
 
 /* ---- analyze ---- */
 
-static PyObject *svd_dict(const afsim_analysis *a, int c) {
-  const afsim_svd *s = &a->svd[c];
-  PyObject *d = PyDict_New();
-  if (!d) return NULL;
-  int rc = 0;
-  size_t n = s->rank < 10 ? s->rank : 10;
-  put_s(d, "field", c ? "A - mu(x) (time mean removed at each site)" : "A (as the paper)", &rc);
-  put_arr(d, "energy", n, s->energy, &rc);
-  put_arr(d, "sigma", n, s->sigma, &rc);
-  put_l(d, "modes_97", (long long)s->modes_97, &rc);
-  put_l(d, "modes_99", (long long)s->modes_99, &rc);
-  put_l(d, "reconstruction_modes", (long long)a->reconstruct_modes, &rc);
-  put_d(d, "reconstruction_error", a->reconstruction_error[c], &rc);
-  return finish(d, rc);
+/* The arrays the measures write (beside the report): by the measure's bit (0: always). */
+#define AN_ARRAY(key, elem, flag, member, n) AFPY_ARRAY(key, elem, flag, afsim_analysis, member, n)
+static const afpy_array analysis_arrays[] = {
+    AN_ARRAY("t", AFPY_F64, 0, t, nt),
+    AN_ARRAY("x", AFPY_F64, 0, x, np),
+    AN_ARRAY("series_A", AFPY_F64, 0, series_A, nt),
+    AN_ARRAY("series_I", AFPY_F64, 0, series_I, nt),
+    AN_ARRAY("freq", AFPY_F64, AFSIM_ANALYZE_PSD, freq, nfreq),
+    AN_ARRAY("psd", AFPY_F64, AFSIM_ANALYZE_PSD, psd, nfreq),
+    AN_ARRAY("k", AFPY_F64, AFSIM_ANALYZE_PSD, k, nk),
+    AN_ARRAY("spatial_power", AFPY_F64, AFSIM_ANALYZE_PSD, spatial_power, nk),
+    AN_ARRAY("svd_raw_sigma", AFPY_F64, AFSIM_ANALYZE_SVD, svd[0].sigma, svd[0].rank),
+    AN_ARRAY("svd_centered_sigma", AFPY_F64, AFSIM_ANALYZE_SVD, svd[1].sigma, svd[1].rank),
+    AN_ARRAY("mu", AFPY_F64, AFSIM_ANALYZE_INCOHERENCE, mu, np),
+    AN_ARRAY("coherent", AFPY_BOOL8, AFSIM_ANALYZE_INCOHERENCE, coherent, np),
+    AN_ARRAY("peak_counts", AFPY_I64_LONG, AFSIM_ANALYZE_PEAKS, peak_counts, nt)};
+
+/* The report of `afsim analyze --json` (afsim_analysis_report, then the file's resolution
+ * record: afsim_resolution_report) with "arrays" between them. */
+static PyObject *analysis_dict(const afsim_analysis *a, const char *path) {
+  PyObject *d = PyDict_New(), *arrays = PyDict_New();
+  afpy_sink s;
+  afpy_sink_init(&s, d);
+  afsim_analysis_report(a, &s.sink);
+  int rc = s.rc;
+  if (!rc) rc = AFPY_PUT_ARRAYS(arrays, a, a->measures, analysis_arrays);
+  afpy_put(d, "arrays", arrays, &rc);
+  if (!rc) {
+    afsim_resolution_summary ri;
+    afsim_resolution_read(path, &ri);
+    afpy_sink_init(&s, d);
+    afsim_resolution_report(&ri, &s.sink);
+    rc = s.rc;
+  }
+  return afpy_finish(d, rc);
 }
 
-static PyObject *analysis_dict(const afsim_analysis *a) {
-  PyObject *d = PyDict_New(), *sub;
-  if (!d) return NULL;
-  int rc = 0;
-  put_s(d, "file", a->path, &rc);
-  if ((sub = PyDict_New())) {
-    put_d(sub, "tmin", a->t[0], &rc);
-    put_d(sub, "tmax", a->t[a->nt - 1], &rc);
-    put_l(sub, "samples", (long long)a->nt, &rc);
-    put_d(sub, "dt", a->dt, &rc);
-  }
-  put(d, "window", sub, &rc);
-  put_d(d, "site_x", a->site_x, &rc);
-  PyObject *arr = PyDict_New();
-  if (arr) {
-    put_arr(arr, "t", a->nt, a->t, &rc);
-    put_arr(arr, "x", a->np, a->x, &rc);
-    put_arr(arr, "series_A", a->nt, a->series_A, &rc);
-    put_arr(arr, "series_I", a->nt, a->series_I, &rc);
-  }
-  if (a->measures & AFSIM_ANALYZE_PSD && (sub = PyDict_New())) {
-    put_d(sub, "site_x", a->site_x, &rc);
-    put_d(sub, "peak_frequency", a->peak_frequency, &rc);
-    put_d(sub, "peak_wavenumber", a->peak_wavenumber, &rc);
-    put_l(sub, "segment", (long long)a->welch.segment, &rc);
-    put_l(sub, "segments", (long long)a->welch.nseg, &rc);
-    put_d(sub, "df", a->welch.df, &rc);
-    put_d(sub, "dof", a->welch.dof, &rc);
-    put(d, "psd", sub, &rc);
-    if (arr) {
-      put_arr(arr, "freq", a->nfreq, a->freq, &rc);
-      put_arr(arr, "psd", a->nfreq, a->psd, &rc);
-      put_arr(arr, "k", a->nk, a->k, &rc);
-      put_arr(arr, "spatial_power", a->nk, a->spatial_power, &rc);
-    }
-  }
-  if (a->measures & AFSIM_ANALYZE_SVD && (sub = PyDict_New())) {
-    put(sub, "raw", svd_dict(a, 0), &rc);
-    put(sub, "centered", svd_dict(a, 1), &rc);
-    put(d, "svd", sub, &rc);
-    if (arr) put_arr(arr, "svd_raw_sigma", a->svd[0].rank, a->svd[0].sigma, &rc);
-    if (arr) put_arr(arr, "svd_centered_sigma", a->svd[1].rank, a->svd[1].sigma, &rc);
-  }
-  if (a->measures & AFSIM_ANALYZE_INCOHERENCE && (sub = PyDict_New())) {
-    put_d(sub, "S_paper", a->S_paper, &rc);
-    put_d(sub, "S_gopal", a->gopal.S, &rc);
-    put_d(sub, "delta", a->delta, &rc);
-    put_d(sub, "A_c", a->Ac, &rc);
-    put_l(sub, "coherent_sites", (long long)a->ncoherent, &rc);
-    put_l(sub, "gopal_bins", (long long)a->gopal.bins, &rc);
-    put_d(sub, "gopal_delta", a->gopal.delta, &rc);
-    put_d(sub, "gopal_DM", a->gopal.DM, &rc);
-    put(d, "incoherence", sub, &rc);
-    if (arr) {
-      put_arr(arr, "mu", a->np, a->mu, &rc);
-      npy_intp dims[1] = {(npy_intp)a->np};
-      PyObject *coh = PyArray_SimpleNew(1, dims, NPY_BOOL);
-      if (coh) memcpy(PyArray_DATA((PyArrayObject *)coh), a->coherent, a->np);
-      put(arr, "coherent", coh, &rc);
-    }
-  }
-  if (a->measures & AFSIM_ANALYZE_PEAKS && (sub = PyDict_New())) {
-    put_d(sub, "mean_count", a->peaks.mean_count, &rc);
-    put_l(sub, "min_count", a->peaks.min_count, &rc);
-    put_l(sub, "max_count", a->peaks.max_count, &rc);
-    put_l(sub, "merging", a->peaks.merging, &rc);
-    put_l(sub, "emerging", a->peaks.emerging, &rc);
-    put_l(sub, "splitting", a->peaks.splitting, &rc);
-    put_l(sub, "vanishing", a->peaks.vanishing, &rc);
-    put(d, "peaks", sub, &rc);
-    if (arr && a->peak_counts) {
-      npy_intp dims[1] = {(npy_intp)a->nt};
-      PyObject *pc = PyArray_SimpleNew(1, dims, NPY_INT64);
-      if (pc)
-        for (size_t i = 0; i < a->nt; i++) ((long long *)PyArray_DATA((PyArrayObject *)pc))[i] = a->peak_counts[i];
-      put(arr, "peak_counts", pc, &rc);
-    }
-  }
-  if (a->measures & AFSIM_ANALYZE_CLASSIFY && (sub = PyDict_New())) {
-    const afsim_classification *c = &a->cls;
-    put_s(d, "class", afsim_class_name(c->cls), &rc);
-    put_s(sub, "reason", c->reason, &rc);
-    put_d(sub, "spatial_std", c->spatial_std, &rc);
-    put_d(sub, "temporal_std", c->temporal_std, &rc);
-    put_d(sub, "recurrence", c->recurrence, &rc);
-    put_d(sub, "period", c->period, &rc);
-    put_d(sub, "S_paper", c->S_paper, &rc);
-    put_d(sub, "S_min", c->S_min, &rc);
-    put_d(sub, "S_max", c->S_max, &rc);
-    put_d(sub, "domain_fraction", c->domain_fraction, &rc);
-    put_d(sub, "persistence", c->persistence, &rc);
-    put_l(sub, "merging", c->merging, &rc);
-    put_l(sub, "emerging", c->emerging, &rc);
-    put_d(sub, "event_rate", c->event_rate, &rc);
-    put(d, "classification", sub, &rc);
-  }
-  put_d(d, "lyapunov", a->lyapunov, &rc);
-  put(d, "arrays", arr, &rc);
-  return finish(d, rc);
+/* The command's checks of the options it takes as numbers (exception set: 0). */
+static int analysis_checks(long bin, long segment, long modes, const afsim_peak_opts *p, const char *output) {
+  afsim_error err;
+  afsim_status st = AFSIM_OK;
+  if (bin < 1 || segment < 0 || modes < 1) /* --bin, --segment, --modes */
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "bin, modes must be whole numbers >= 1 and segment >= 0");
+  else if (!(p->prominence >= 0))
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--prominence %g must be >= 0", p->prominence);
+  else if (!(p->max_jump > 0))
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--max-jump %g must be > 0", p->max_jump);
+  else if (!(p->merge_radius >= 0))
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--merge-radius %g must be >= 0", p->merge_radius);
+  else if (output && !afpy_has_suffix(output, h5_suffix))
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "-o %s: the results file must end in .h5", output);
+  return st == AFSIM_OK ? 1 : (afpy_raise(&err), 0);
 }
 
 PyObject *afpy_analyze(PyObject *self, PyObject *args, PyObject *kw) {
   (void)self;
-  static char *names[] = {"path", "measures", "tmin", "tmax", "site", "delta", "bin", "gopal_delta", "segment",
-                          "prominence", "max_jump", "merge_radius", "modes", "lyapunov", "output", "png_prefix",
-                          NULL};
-  PyObject *path_b, *out_o = Py_None, *png_o = Py_None, *out_b = NULL, *png_b = NULL;
+  const char *path, *output = NULL, *prefix = NULL;
   afsim_analysis_opts o;
   afsim_analysis_defaults(&o);
-  unsigned measures = AFSIM_ANALYZE_ALL;
   long bin = (long)o.gopal_bin, segment = 0, modes = (long)o.reconstruct_modes;
-  double prominence = o.peaks.prominence, max_jump = o.peaks.max_jump, merge_radius = o.peaks.merge_radius;
-  if (!PyArg_ParseTupleAndKeywords(args, kw, "O&|IddddldldddldOO", names, PyUnicode_FSConverter, &path_b, &measures,
-                                   &o.tmin, &o.tmax, &o.site, &o.delta, &bin, &o.gopal_delta, &segment, &prominence,
-                                   &max_jump, &merge_radius, &modes, &o.lyapunov, &out_o, &png_o))
-    return NULL;
+  afpy_args keep;
+  const afpy_arg spec[] = {
+      {"path", AFPY_ARG_PATH, &path},           {"measures", AFPY_ARG_UINT, &o.measures},
+      {"tmin", AFPY_ARG_DOUBLE, &o.tmin},       {"tmax", AFPY_ARG_DOUBLE, &o.tmax},
+      {"site", AFPY_ARG_DOUBLE, &o.site},       {"delta", AFPY_ARG_DOUBLE, &o.delta},
+      {"bin", AFPY_ARG_LONG, &bin},             {"gopal_delta", AFPY_ARG_DOUBLE, &o.gopal_delta},
+      {"segment", AFPY_ARG_LONG, &segment},     {"prominence", AFPY_ARG_DOUBLE, &o.peaks.prominence},
+      {"max_jump", AFPY_ARG_DOUBLE, &o.peaks.max_jump}, {"merge_radius", AFPY_ARG_DOUBLE, &o.peaks.merge_radius},
+      {"modes", AFPY_ARG_LONG, &modes},         {"lyapunov", AFPY_ARG_DOUBLE, &o.lyapunov},
+      {"output", AFPY_ARG_PATH_OR_NONE, &output}, {"png_prefix", AFPY_ARG_PATH_OR_NONE, &prefix}};
+  if (!AFPY_PARSE(args, kw, spec, 1, &keep)) return NULL;
   PyObject *d = NULL;
-  afsim_error err;
-  afsim_status st = AFSIM_OK;
-  if (!opt_path(out_o, &out_b) || !opt_path(png_o, &png_b)) goto out;
-  const char *output = PATH_OF(out_b), *prefix = PATH_OF(png_b);
-  if (bin < 1 || segment < 0 || modes < 1) /* the command's checks of --bin, --segment, --modes */
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "bin, modes must be whole numbers >= 1 and segment >= 0");
-  else if (!(prominence >= 0))
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--prominence %g must be >= 0", prominence);
-  else if (!(max_jump > 0))
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--max-jump %g must be > 0", max_jump);
-  else if (!(merge_radius >= 0))
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--merge-radius %g must be >= 0", merge_radius);
-  else if (output && (strlen(output) < 3 || strcmp(output + strlen(output) - 3, ".h5")))
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "-o %s: the results file must end in .h5", output);
-  if (st != AFSIM_OK) {
-    afpy_raise(&err);
-    goto out;
+  if (analysis_checks(bin, segment, modes, &o.peaks, output)) {
+    if (!o.measures) o.measures = AFSIM_ANALYZE_ALL;
+    o.gopal_bin = (size_t)bin;
+    o.welch.segment = (size_t)segment;
+    o.reconstruct_modes = (size_t)modes;
+    afsim_analysis a;
+    afsim_error err;
+    afsim_status st, computed;
+    Py_BEGIN_ALLOW_THREADS;
+    st = computed = afsim_analyze_run(path, &o, &a, &err);
+    if (st == AFSIM_OK && output) st = afsim_analysis_write(&a, output, &err);
+    if (st == AFSIM_OK && prefix) st = afsim_analysis_plot(&a, prefix, &err);
+    Py_END_ALLOW_THREADS;
+    d = st == AFSIM_OK ? analysis_dict(&a, path) : afpy_raise(&err);
+    if (computed == AFSIM_OK) afsim_analysis_free(&a);
   }
-  o.measures = measures ? measures : AFSIM_ANALYZE_ALL;
-  o.gopal_bin = (size_t)bin;
-  o.welch.segment = (size_t)segment;
-  o.reconstruct_modes = (size_t)modes;
-  o.peaks.prominence = prominence;
-  o.peaks.max_jump = max_jump;
-  o.peaks.merge_radius = merge_radius;
-  afsim_analysis a;
-  int computed = 0;
-  Py_BEGIN_ALLOW_THREADS;
-  st = afsim_analyze_run(PyBytes_AS_STRING(path_b), &o, &a, &err);
-  computed = st == AFSIM_OK;
-  if (st == AFSIM_OK && output) st = afsim_analysis_write(&a, output, &err);
-  if (st == AFSIM_OK && prefix) st = afsim_analysis_plot(&a, prefix, &err);
-  Py_END_ALLOW_THREADS;
-  if (st == AFSIM_OK) d = analysis_dict(&a);
-  else afpy_raise(&err);
-  if (d && add_resolution(d, PyBytes_AS_STRING(path_b)) != 0) {
-    Py_DECREF(d);
-    d = NULL;
-  }
-  if (computed) afsim_analysis_free(&a);
-out:
-  Py_DECREF(path_b);
-  Py_XDECREF(out_b);
-  Py_XDECREF(png_b);
+  afpy_args_release(&keep);
   return d;
+}
+
+/* measures(): the table of measures (afsim/measures.h) as [(name, bit, help)], in the order
+ * `afsim analyze` reports them, and the bits `afsim analyze --all` computes. */
+PyObject *afpy_measures(PyObject *self, PyObject *unused) {
+  (void)self;
+  (void)unused;
+  size_t n = afsim_measure_count();
+  PyObject *list = PyList_New((Py_ssize_t)n);
+  for (size_t i = 0; list && i < n; i++) {
+    const afsim_measure *m = afsim_measure_at(i);
+    PyObject *t = Py_BuildValue("(sIs)", m->name, m->flag, m->help);
+    if (!t) Py_CLEAR(list);
+    else PyList_SET_ITEM(list, (Py_ssize_t)i, t);
+  }
+  return list ? Py_BuildValue("(NI)", list, (unsigned)AFSIM_ANALYZE_ALL) : NULL;
 }
 
 /* write_run(path, cfg, t, A, I, attrs): an in-memory run as a run file (no checkpoint). */
@@ -712,152 +478,143 @@ out:
 
 /* ---- galerkin ---- */
 
+#define REGIME(key, kind, member) AFPY_FIELD(key, kind, afsim_regime_result, member)
+static const afpy_field regime_fields[] = {
+    REGIME("regime", AFPY_REGIME, regime),      REGIME("period", AFPY_DOUBLE, period),
+    REGIME("period_cycles", AFPY_INT, period_peaks), REGIME("cycles", AFPY_LONG, peaks),
+    REGIME("mismatch", AFPY_DOUBLE, mismatch),  REGIME("range", AFPY_DOUBLE, range)};
+#define GRES(key, kind, member) AFPY_FIELD(key, kind, afsim_galerkin_run_result, member)
+static const afpy_field galerkin_fields[] = {
+    GRES("A_min", AFPY_DOUBLE, A_min),           GRES("A_max", AFPY_DOUBLE, A_max),
+    GRES("steps", AFPY_ULONG, stats.steps),      GRES("rejected", AFPY_ULONG, stats.rejected),
+    GRES("rhs_evals", AFPY_ULONG, stats.rhs_evals), GRES("h_min", AFPY_DOUBLE, stats.h_min),
+    GRES("h_max", AFPY_DOUBLE, stats.h_max),     GRES("wall_s", AFPY_DOUBLE, stats.wall_s),
+    GRES("samples", AFPY_LONG, samples)};
+static const afpy_field galerkin_pde_fields[] = {
+    GRES("max_rel_diff", AFPY_DOUBLE, pde_max_rel_diff),
+    GRES("outside_fraction", AFPY_DOUBLE, pde_outside_fraction),
+    GRES("sine_fraction", AFPY_DOUBLE, pde_sine_fraction), GRES("mean_shift", AFPY_DOUBLE, pde_mean_shift),
+    GRES("steps", AFPY_ULONG, pde_stats.steps), GRES("wall_s", AFPY_DOUBLE, pde_stats.wall_s)};
+static const afpy_field galerkin_output[] = {GRES("output", AFPY_CHARS, output)};
+
 static PyObject *regime_dict(const afsim_regime_result *r, double transient) {
   PyObject *d = PyDict_New();
-  if (!d) return NULL;
+  int rc = AFPY_PUT_FIELDS(d, r, regime_fields);
+  afpy_put_double(d, "transient", transient, &rc);
+  return afpy_finish(d, rc);
+}
+
+/* What the command's options of a Galerkin run set, before the configuration. */
+typedef struct galerkin_args {
+  afsim_galerkin_run_opts o;
+  const char *variant, *init, *pde_stress;
+} galerkin_args;
+
+/* The command's configuration and options (the appendix's linear stress unless model.stress
+ * was given; --pde-stress implies --pde). 1, or 0 with an exception set. */
+static int galerkin_setup(const afpy_config *c, galerkin_args *g, afsim_config *cfg, double *u0) {
+  afsim_error err;
+  afsim_status st = AFSIM_OK;
+  const int M = g->o.modes;
+  if (M < 1 || M > AFSIM_GALERKIN_MAX_MODES)
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--modes %d: the number of modes must be 1..%d", M,
+                         AFSIM_GALERKIN_MAX_MODES);
+  else if (afsim_galerkin_variant_lookup(g->variant, &g->o.variant, &err) != AFSIM_OK)
+    st = AFSIM_ERR_INPUT;
+  else if (!strcmp(g->pde_stress, "linear") || !strcmp(g->pde_stress, "saturating"))
+    g->o.pde_stress = g->pde_stress[0] == 'l' ? 1 : 2, g->o.compare_pde = 1;
+  else if (strcmp(g->pde_stress, "model"))
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--pde-stress '%s': must be linear or saturating", g->pde_stress);
+  if (st == AFSIM_OK && g->o.mean && g->o.variant == AFSIM_GALERKIN_PAPER)
+    st = afsim_error_set(&err, AFSIM_ERR_INPUT,
+                         "--mean: the printed equations hold the mean fixed; use --variant projected");
+  *cfg = c->base;
+  int stress_key = afsim_config_find_key("model.stress", &err);
+  if (st == AFSIM_OK && stress_key >= 0 && !cfg->is_set[stress_key])
+    st = afsim_config_set_value(cfg, "model.stress", "linear", &err);
+  if (st == AFSIM_OK) st = afsim_config_finalize(cfg, &err);
+  if (st == AFSIM_OK && g->init) st = afsim_galerkin_parse_init(g->init, M, g->o.mean, u0, &err);
+  g->o.u0 = g->init ? u0 : NULL;
+  return st == AFSIM_OK ? 1 : (afpy_raise(&err), 0);
+}
+
+static PyObject *galerkin_dict(const afsim_config *cfg, const afsim_galerkin_run_opts *o,
+                               const afsim_galerkin_run_result *res, afsim_status st, const afsim_error *err) {
+  const int M = o->modes;
+  double judged_from = isnan(o->transient) ? 0.5 * cfg->time.T : o->transient, k[AFSIM_GALERKIN_MAX_MODES];
+  char status[AFSIM_MSG_LEN + 16] = "complete";
+  if (st != AFSIM_OK) snprintf(status, sizeof status, "failed: %s", err->msg);
+  PyObject *d = PyDict_New(), *fin = PyDict_New();
   int rc = 0;
-  put_s(d, "regime", afsim_regime_name(r->regime), &rc);
-  put_d(d, "period", r->period, &rc);
-  put_l(d, "period_cycles", r->period_peaks, &rc);
-  put_l(d, "cycles", r->peaks, &rc);
-  put_d(d, "mismatch", r->mismatch, &rc);
-  put_d(d, "range", r->range, &rc);
-  put_d(d, "transient", transient, &rc);
-  return finish(d, rc);
+  afpy_put_text(d, "status", status, &rc);
+  afpy_put_long(d, "modes", M, &rc);
+  afpy_put_text(d, "variant", afsim_galerkin_variant_name(o->variant), &rc);
+  afpy_put(d, "mean", PyBool_FromLong(o->mean), &rc);
+  afpy_put_text(d, "stress", cfg->model.stress == AFSIM_STRESS_LINEAR ? "linear" : "saturating, second order", &rc);
+  for (int n = 1; n <= M; n++) k[n - 1] = 2 * M_PI * n / cfg->domain.L;
+  afpy_put_doubles(d, "k", (size_t)M, k, &rc);
+  npy_intp dims[2] = {2 * M, 2};
+  PyObject *lin = afpy_doubles(2, dims, NULL);
+  for (int q = 0; lin && q < 2 * M; q++) {
+    ((double *)PyArray_DATA((PyArrayObject *)lin))[2 * q] = res->lin_re[q];
+    ((double *)PyArray_DATA((PyArrayObject *)lin))[2 * q + 1] = res->lin_im[q];
+  }
+  afpy_put(d, "linear_eigenvalues", lin, &rc);
+  afpy_put_double(fin, "t", res->t_final, &rc);
+  afpy_put_doubles(fin, "a", (size_t)M, res->a, &rc);
+  afpy_put_doubles(fin, "i", (size_t)M, res->i, &rc);
+  afpy_put_doubles(fin, "eps", (size_t)M, res->eps, &rc);
+  if (o->mean) afpy_put_double(fin, "a0", res->a0, &rc);
+  afpy_put(d, "final", fin, &rc);
+  afpy_put(d, "regime", regime_dict(&res->regime, judged_from), &rc);
+  if (!rc) rc = AFPY_PUT_FIELDS(d, res, galerkin_fields);
+  if (res->pde_done) {
+    PyObject *p = PyDict_New();
+    afpy_put_text(p, "status", res->pde_status, &rc);
+    afpy_put_long(p, "N", cfg->domain.N, &rc);
+    afpy_put_text(p, "stress", res->pde_stress_saturating ? "saturating" : "linear", &rc);
+    afpy_put(p, "regime", regime_dict(&res->pde_regime, judged_from), &rc);
+    if (!rc) rc = AFPY_PUT_FIELDS(p, res, galerkin_pde_fields);
+    afpy_put(d, "pde", p, &rc);
+  }
+  if (!rc) rc = AFPY_PUT_FIELDS(d, res, galerkin_output);
+  return afpy_finish(d, rc);
 }
 
 PyObject *afpy_galerkin(PyObject *self, PyObject *args, PyObject *kw) {
   (void)self;
-  static char *names[] = {"cfg", "modes", "variant", "mean", "init", "transient", "compare_pde", "pde_stress",
-                          "output", "png_prefix", NULL};
   afpy_config *c;
-  int modes = 2, mean = 0, compare = 0;
-  const char *variant_name = "projected", *init = NULL, *pde_stress_name = "model";
-  double transient = NAN;
-  PyObject *out_o = Py_None, *png_o = Py_None, *out_b = NULL, *png_b = NULL;
-  if (!PyArg_ParseTupleAndKeywords(args, kw, "O!|isizdpsOO", names, &afpy_config_type, &c, &modes, &variant_name,
-                                   &mean, &init, &transient, &compare, &pde_stress_name, &out_o, &png_o))
-    return NULL;
-  PyObject *d = NULL;
-  afsim_galerkin_run_result *res = NULL;
-  afsim_error err;
-  afsim_status st = AFSIM_OK;
-  if (!opt_path(out_o, &out_b) || !opt_path(png_o, &png_b)) goto out;
-  int pde_stress = 0;
-  afsim_galerkin_variant variant;
-  if (modes < 1 || modes > AFSIM_GALERKIN_MAX_MODES)
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--modes %d: the number of modes must be 1..%d", modes,
-                         AFSIM_GALERKIN_MAX_MODES);
-  else if (afsim_galerkin_variant_lookup(variant_name, &variant, &err) != AFSIM_OK)
-    st = AFSIM_ERR_INPUT;
-  else if (!strcmp(pde_stress_name, "linear")) /* as --pde-stress, implies --pde */
-    pde_stress = 1, compare = 1;
-  else if (!strcmp(pde_stress_name, "saturating"))
-    pde_stress = 2, compare = 1;
-  else if (strcmp(pde_stress_name, "model"))
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT, "--pde-stress '%s': must be linear or saturating", pde_stress_name);
-  if (st == AFSIM_OK && mean && variant == AFSIM_GALERKIN_PAPER)
-    st = afsim_error_set(&err, AFSIM_ERR_INPUT,
-                         "--mean: the printed equations hold the mean fixed; use --variant projected");
-  /* the command's configuration: the appendix's linear stress unless model.stress was given */
-  afsim_config cfg = c->base;
-  int stress_key = afsim_config_find_key("model.stress", &err);
-  if (st == AFSIM_OK && stress_key >= 0 && !cfg.is_set[stress_key])
-    st = afsim_config_set_value(&cfg, "model.stress", "linear", &err);
-  if (st == AFSIM_OK) st = afsim_config_finalize(&cfg, &err);
-  double u0[2 * AFSIM_GALERKIN_MAX_MODES + 1];
-  if (st == AFSIM_OK && init) st = afsim_galerkin_parse_init(init, modes, mean, u0, &err);
-  if (st != AFSIM_OK) {
-    afpy_raise(&err);
-    goto out;
-  }
   afpy_watch w;
   afpy_watch_init(&w, NULL);
-  afsim_galerkin_run_opts opts = {.modes = modes, .variant = variant, .mean = mean, .u0 = init ? u0 : NULL,
-                                  .output = PATH_OF(out_b), .png_prefix = PATH_OF(png_b), .transient = transient,
-                                  .compare_pde = compare, .pde_stress = pde_stress, .stop = &w.stop};
-  if (!(res = malloc(sizeof *res))) {
-    PyErr_NoMemory();
-    goto out;
+  galerkin_args g = {.o = {.modes = 2, .transient = NAN, .stop = &w.stop}, .variant = "projected",
+                     .pde_stress = "model"};
+  afpy_args keep;
+  const afpy_arg spec[] = {
+      {"cfg", AFPY_ARG_CONFIG, &c},         {"modes", AFPY_ARG_INT, &g.o.modes},
+      {"variant", AFPY_ARG_STR, &g.variant}, {"mean", AFPY_ARG_INT, &g.o.mean},
+      {"init", AFPY_ARG_STR_OR_NONE, &g.init}, {"transient", AFPY_ARG_DOUBLE, &g.o.transient},
+      {"compare_pde", AFPY_ARG_BOOL, &g.o.compare_pde}, {"pde_stress", AFPY_ARG_STR, &g.pde_stress},
+      {"output", AFPY_ARG_PATH_OR_NONE, &g.o.output}, {"png_prefix", AFPY_ARG_PATH_OR_NONE, &g.o.png_prefix}};
+  if (!AFPY_PARSE(args, kw, spec, 1, &keep)) return NULL;
+  PyObject *d = NULL;
+  afsim_config cfg;
+  double u0[2 * AFSIM_GALERKIN_MAX_MODES + 1];
+  afsim_galerkin_run_result *res = malloc(sizeof *res);
+  if (!res) PyErr_NoMemory();
+  else if (galerkin_setup(c, &g, &cfg, u0)) {
+    afsim_error err;
+    afsim_status st;
+    afpy_sigint si;
+    afpy_sigint_begin(&si, &w.stop);
+    Py_BEGIN_ALLOW_THREADS;
+    st = afsim_galerkin_simulate(&cfg, &g.o, res, &err);
+    Py_END_ALLOW_THREADS;
+    int interrupted = afpy_sigint_end(&si); /* Ctrl-C: KeyboardInterrupt (a file is closed as interrupted) */
+    if (!interrupted && st != AFSIM_OK && st != AFSIM_ERR_RUN) afpy_raise(&err);
+    else if (!interrupted) d = galerkin_dict(&cfg, &g.o, res, st, &err);
   }
-  afpy_sigint si;
-  afpy_sigint_begin(&si, &w.stop);
-  Py_BEGIN_ALLOW_THREADS;
-  st = afsim_galerkin_simulate(&cfg, &opts, res, &err);
-  Py_END_ALLOW_THREADS;
-  if (afpy_sigint_end(&si)) goto out; /* Ctrl-C: KeyboardInterrupt (a file is closed as interrupted) */
-  if (st != AFSIM_OK && st != AFSIM_ERR_RUN) {
-    afpy_raise(&err);
-    goto out;
-  }
-  double judged_from = isnan(transient) ? 0.5 * cfg.time.T : transient;
-  const int M = modes;
-  d = PyDict_New();
-  int rc = d ? 0 : -1;
-  if (!d) goto out;
-  if (st == AFSIM_OK) {
-    put_s(d, "status", "complete", &rc);
-  } else {
-    char status[AFSIM_MSG_LEN + 16];
-    snprintf(status, sizeof status, "failed: %s", err.msg);
-    put_s(d, "status", status, &rc);
-  }
-  put_l(d, "modes", M, &rc);
-  put_s(d, "variant", afsim_galerkin_variant_name(variant), &rc);
-  put_b(d, "mean", mean, &rc);
-  put_s(d, "stress", cfg.model.stress == AFSIM_STRESS_LINEAR ? "linear" : "saturating, second order", &rc);
-  double k[AFSIM_GALERKIN_MAX_MODES];
-  for (int n = 1; n <= M; n++) k[n - 1] = 2 * M_PI * n / cfg.domain.L;
-  put_arr(d, "k", (size_t)M, k, &rc);
-  npy_intp dims[2] = {2 * M, 2};
-  PyObject *lin = afpy_doubles(2, dims, NULL);
-  if (lin)
-    for (int q = 0; q < 2 * M; q++) {
-      ((double *)PyArray_DATA((PyArrayObject *)lin))[2 * q] = res->lin_re[q];
-      ((double *)PyArray_DATA((PyArrayObject *)lin))[2 * q + 1] = res->lin_im[q];
-    }
-  put(d, "linear_eigenvalues", lin, &rc);
-  PyObject *fin = PyDict_New();
-  if (fin) {
-    put_d(fin, "t", res->t_final, &rc);
-    put_arr(fin, "a", (size_t)M, res->a, &rc);
-    put_arr(fin, "i", (size_t)M, res->i, &rc);
-    put_arr(fin, "eps", (size_t)M, res->eps, &rc);
-    if (mean) put_d(fin, "a0", res->a0, &rc);
-  }
-  put(d, "final", fin, &rc);
-  put(d, "regime", regime_dict(&res->regime, judged_from), &rc);
-  put_d(d, "A_min", res->A_min, &rc);
-  put_d(d, "A_max", res->A_max, &rc);
-  put_l(d, "steps", (long long)res->stats.steps, &rc);
-  put_l(d, "rejected", (long long)res->stats.rejected, &rc);
-  put_l(d, "rhs_evals", (long long)res->stats.rhs_evals, &rc);
-  put_d(d, "h_min", res->stats.h_min, &rc);
-  put_d(d, "h_max", res->stats.h_max, &rc);
-  put_d(d, "wall_s", res->stats.wall_s, &rc);
-  put_l(d, "samples", res->samples, &rc);
-  if (res->pde_done) {
-    PyObject *p = PyDict_New();
-    if (p) {
-      put_s(p, "status", res->pde_status, &rc);
-      put_l(p, "N", cfg.domain.N, &rc);
-      put_s(p, "stress", res->pde_stress_saturating ? "saturating" : "linear", &rc);
-      put(p, "regime", regime_dict(&res->pde_regime, judged_from), &rc);
-      put_d(p, "max_rel_diff", res->pde_max_rel_diff, &rc);
-      put_d(p, "outside_fraction", res->pde_outside_fraction, &rc);
-      put_d(p, "sine_fraction", res->pde_sine_fraction, &rc);
-      put_d(p, "mean_shift", res->pde_mean_shift, &rc);
-      put_l(p, "steps", (long long)res->pde_stats.steps, &rc);
-      put_d(p, "wall_s", res->pde_stats.wall_s, &rc);
-    }
-    put(d, "pde", p, &rc);
-  }
-  put_s(d, "output", res->output[0] ? res->output : NULL, &rc);
-  d = finish(d, rc);
-out:
   free(res);
-  Py_XDECREF(out_b);
-  Py_XDECREF(png_b);
+  afpy_args_release(&keep);
   return d;
 }
 
@@ -865,89 +622,81 @@ out:
 
 static void sweep_progress(void *ctx, const afsim_sweep_progress *p) { afpy_watch_tick(ctx, (double)p->done, (double)p->total); }
 
+#define SUM(key, kind, member) AFPY_FIELD(key, kind, afsim_sweep_summary, member)
+static const afpy_field sweep_counts[] = {SUM("runs_total", AFPY_SIZE, runs_total), SUM("points", AFPY_SIZE, points)};
+static const afpy_field sweep_fields[] = {
+    SUM("runs_in_journal", AFPY_SIZE, runs_in_journal), SUM("runs_executed", AFPY_SIZE, runs_executed),
+    SUM("runs_complete", AFPY_SIZE, runs_complete),     SUM("runs_failed", AFPY_SIZE, runs_failed),
+    SUM("jobs", AFPY_INT, jobs),                        SUM("ranks", AFPY_INT, ranks),
+    SUM("wall_s", AFPY_DOUBLE, wall_s)};
+
+static PyObject *sweep_dict(const afsim_sweep_summary *sum, long seeds, const char *output) {
+  PyObject *d = PyDict_New();
+  int rc = 0;
+  double runs = (double)sum->runs_executed;
+  afpy_put_text(d, "status", "complete", &rc);
+  if (!rc) rc = AFPY_PUT_FIELDS(d, sum, sweep_counts);
+  afpy_put_long(d, "seeds", seeds, &rc);
+  if (!rc) rc = AFPY_PUT_FIELDS(d, sum, sweep_fields);
+  afpy_put_double(d, "runs_per_s", sum->wall_s > 0 ? runs / sum->wall_s : NAN, &rc);
+  afpy_put_double(d, "run_wall_s_mean", sum->runs_executed ? sum->run_wall_s / runs : NAN, &rc);
+  afpy_put_double(d, "run_cpu_s_mean", sum->runs_executed ? sum->run_cpu_s / runs : NAN, &rc);
+  afpy_put_double(d, "run_cpu_s_total", sum->run_cpu_s, &rc);
+  afpy_put_text(d, "output", sum->written ? output : NULL, &rc);
+  afpy_put_text(d, "journal", sum->journal, &rc);
+  afpy_put_long(d, "figures", sum->figures, &rc);
+  return afpy_finish(d, rc);
+}
+
+/* The str items of a sequence (NULL-terminated; *seq holds them). NULL with an exception set. */
+static const char **strings_of(PyObject *o, const char *what, PyObject **seq, size_t *n) {
+  const char **v = (*seq = PySequence_Fast(o, what)) ? calloc((size_t)PySequence_Fast_GET_SIZE(*seq) + 1, sizeof *v)
+                                                     : NULL;
+  if (*seq && !v) return PyErr_NoMemory(), NULL;
+  *n = v ? (size_t)PySequence_Fast_GET_SIZE(*seq) : 0;
+  for (size_t i = 0; i < *n; i++)
+    if (!(v[i] = PyUnicode_AsUTF8(PySequence_Fast_GET_ITEM(*seq, (Py_ssize_t)i)))) return free(v), NULL;
+  return v;
+}
+
 PyObject *afpy_sweep(PyObject *self, PyObject *args, PyObject *kw) {
   (void)self;
-  static char *names[] = {"cfg", "sets", "vary", "seeds", "analyze", "output", "jobs", "fresh", "csv", "points_csv",
-                          "png_prefix", "keep_runs", "transient", "progress", NULL};
   afpy_config *c;
-  PyObject *sets_o, *vary_o, *progress = Py_None;
-  long seeds = 0;
-  const char *analyze = NULL, *output, *csv = NULL, *points_csv = NULL, *png_prefix = NULL, *keep_runs = NULL;
-  int jobs = 0, fresh = 0;
-  double transient = NAN;
-  if (!PyArg_ParseTupleAndKeywords(args, kw, "O!OO|lzsipzzzzdO", names, &afpy_config_type, &c, &sets_o, &vary_o,
-                                   &seeds, &analyze, &output, &jobs, &fresh, &csv, &points_csv, &png_prefix,
-                                   &keep_runs, &transient, &progress))
-    return NULL;
-  PyObject *sets = PySequence_Fast(sets_o, "sets: a list of 'KEY=VALUE'");
-  PyObject *vary = sets ? PySequence_Fast(vary_o, "vary: a list of axis specifications") : NULL;
-  PyObject *d = NULL;
-  afsim_sweep_plan *plan = NULL;
-  const char **set_v = NULL, **vary_v = NULL;
-  if (!vary) goto out;
-  Py_ssize_t ns = PySequence_Fast_GET_SIZE(sets), nv = PySequence_Fast_GET_SIZE(vary);
-  set_v = calloc((size_t)ns + 1, sizeof *set_v);
-  vary_v = calloc((size_t)nv + 1, sizeof *vary_v);
-  if (!set_v || !vary_v) {
-    PyErr_NoMemory();
-    goto out;
-  }
-  for (Py_ssize_t i = 0; i < ns; i++)
-    if (!(set_v[i] = PyUnicode_AsUTF8(PySequence_Fast_GET_ITEM(sets, i)))) goto out;
-  for (Py_ssize_t i = 0; i < nv; i++)
-    if (!(vary_v[i] = PyUnicode_AsUTF8(PySequence_Fast_GET_ITEM(vary, i)))) goto out;
-  afsim_error err;
+  PyObject *sets_o, *vary_o, *progress = Py_None, *sets = NULL, *vary = NULL, *d = NULL;
+  afpy_watch w;
   afsim_sweep_analysis_opts ao;
   afsim_sweep_analysis_defaults(&ao);
-  if (!isnan(transient)) ao.transient = transient;
-  afsim_sweep_spec spec = {.base = &c->base, .vary = vary_v, .nvary = (size_t)nv, .seeds = seeds,
-                           .analyze = analyze, .aopts = &ao, .sets = set_v, .nsets = (size_t)ns};
-  if (seeds < 0 || jobs < 0) {
-    afsim_error_set(&err, AFSIM_ERR_INPUT, "seeds and jobs must be >= 0");
-    afpy_raise(&err);
-    goto out;
-  }
-  if (afsim_sweep_plan_create(&plan, &spec, &err) != AFSIM_OK) {
-    afpy_raise(&err);
-    goto out;
-  }
-  afpy_watch w;
-  afpy_watch_init(&w, progress);
-  afsim_sweep_opts so = {.output = output, .csv = csv, .points_csv = points_csv, .png_prefix = png_prefix,
-                         .keep_runs = keep_runs, .jobs = jobs, .fresh = fresh, .command = "afsim.sweep (Python)",
-                         .stop = &w.stop, .progress = sweep_progress, .ctx = &w};
+  afsim_sweep_spec spec = {.aopts = &ao};
+  afsim_sweep_opts so = {.command = "afsim.sweep (Python)", .stop = &w.stop, .progress = sweep_progress, .ctx = &w};
+  double transient = NAN;
+  afpy_args keep;
+  const afpy_arg table[] = {
+      {"cfg", AFPY_ARG_CONFIG, &c},             {"sets", AFPY_ARG_OBJECT, &sets_o},
+      {"vary", AFPY_ARG_OBJECT, &vary_o},       {"seeds", AFPY_ARG_LONG, &spec.seeds},
+      {"analyze", AFPY_ARG_STR_OR_NONE, &spec.analyze}, {"output", AFPY_ARG_STR, &so.output},
+      {"jobs", AFPY_ARG_INT, &so.jobs},         {"fresh", AFPY_ARG_BOOL, &so.fresh},
+      {"csv", AFPY_ARG_STR_OR_NONE, &so.csv},   {"points_csv", AFPY_ARG_STR_OR_NONE, &so.points_csv},
+      {"png_prefix", AFPY_ARG_STR_OR_NONE, &so.png_prefix}, {"keep_runs", AFPY_ARG_STR_OR_NONE, &so.keep_runs},
+      {"transient", AFPY_ARG_DOUBLE, &transient}, {"progress", AFPY_ARG_OBJECT, &progress}};
+  if (!AFPY_PARSE(args, kw, table, 3, &keep)) return NULL;
+  const char **set_v = strings_of(sets_o, "sets: a list of 'KEY=VALUE'", &sets, &spec.nsets);
+  const char **vary_v = set_v ? strings_of(vary_o, "vary: a list of axis specifications", &vary, &spec.nvary) : NULL;
+  afsim_sweep_plan *plan = NULL;
+  afsim_error err;
   afsim_sweep_summary sum;
   afsim_status st;
-  Py_BEGIN_ALLOW_THREADS;
-  st = afsim_sweep_execute(plan, &so, &sum, &err);
-  Py_END_ALLOW_THREADS;
-  if (afpy_watch_reraise(&w)) goto out;
-  if (st != AFSIM_OK) {
-    afpy_raise(&err);
-    goto out;
+  if (!isnan(transient)) ao.transient = transient;
+  spec.base = &c->base, spec.sets = set_v, spec.vary = vary_v;
+  afpy_watch_init(&w, progress);
+  if (!vary_v) goto out;
+  if (spec.seeds < 0 || so.jobs < 0) input_error("seeds and jobs must be >= 0");
+  else if (afsim_sweep_plan_create(&plan, &spec, &err) != AFSIM_OK) afpy_raise(&err);
+  else {
+    Py_BEGIN_ALLOW_THREADS;
+    st = afsim_sweep_execute(plan, &so, &sum, &err);
+    Py_END_ALLOW_THREADS;
+    if (!afpy_watch_reraise(&w)) d = st == AFSIM_OK ? sweep_dict(&sum, plan->seeds, so.output) : afpy_raise(&err);
   }
-  d = PyDict_New();
-  int rc = d ? 0 : -1;
-  if (!d) goto out;
-  put_s(d, "status", "complete", &rc);
-  put_l(d, "runs_total", (long long)sum.runs_total, &rc);
-  put_l(d, "points", (long long)sum.points, &rc);
-  put_l(d, "seeds", plan->seeds, &rc);
-  put_l(d, "runs_in_journal", (long long)sum.runs_in_journal, &rc);
-  put_l(d, "runs_executed", (long long)sum.runs_executed, &rc);
-  put_l(d, "runs_complete", (long long)sum.runs_complete, &rc);
-  put_l(d, "runs_failed", (long long)sum.runs_failed, &rc);
-  put_l(d, "jobs", sum.jobs, &rc);
-  put_l(d, "ranks", sum.ranks, &rc);
-  put_d(d, "wall_s", sum.wall_s, &rc);
-  put_d(d, "runs_per_s", sum.wall_s > 0 ? (double)sum.runs_executed / sum.wall_s : NAN, &rc);
-  put_d(d, "run_wall_s_mean", sum.runs_executed ? sum.run_wall_s / (double)sum.runs_executed : NAN, &rc);
-  put_d(d, "run_cpu_s_mean", sum.runs_executed ? sum.run_cpu_s / (double)sum.runs_executed : NAN, &rc);
-  put_d(d, "run_cpu_s_total", sum.run_cpu_s, &rc);
-  put_s(d, "output", sum.written ? output : NULL, &rc);
-  put_s(d, "journal", sum.journal, &rc);
-  put_l(d, "figures", sum.figures, &rc);
-  d = finish(d, rc);
 out:
   afsim_sweep_plan_free(plan);
   free(set_v);
