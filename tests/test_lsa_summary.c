@@ -9,26 +9,18 @@
 #include "afsim/lsa_summary.h"
 #include "testutil.h"
 
-/* The paper's 1D setting (alpha = 0.1, beta = 3, L = 150), modes up to k = 6. */
-static afsim_lsa_problem paper_problem(double Pe, double R) {
-  afsim_config cfg;
-  afsim_error err;
-  afsim_config_defaults(&cfg);
-  afsim_config_finalize(&cfg, &err);
-  afsim_lsa_problem pb;
-  afsim_lsa_problem_from_config(&pb, &cfg);
-  afsim_lsa_problem_set_modes(&pb, 0, 6, 0, &err);
-  pb.model.Pe = Pe;
-  pb.model.R = R;
-  pb.model.alpha = 0.1;
-  pb.model.beta = 3;
+/* The paper's 1D setting (alpha = 0.1, beta = 3, L = 150), modes up to k = 6 (set by main). */
+static afsim_lsa_problem paper;
+static afsim_lsa_problem paper_at(double Pe, double R) {
+  afsim_lsa_problem pb = paper;
+  pb.model.Pe = Pe, pb.model.R = R;
   return pb;
 }
 
 static void test_summary(void) {
   const double Rs[] = {0.25, 1, 2.5};
   for (size_t i = 0; i < 3; i++) {
-    afsim_lsa_problem pb = paper_problem(20, Rs[i]);
+    afsim_lsa_problem pb = paper_at(20, Rs[i]);
     afsim_lsa_summary s;
     afsim_lsa_summarize(&pb, &s);
     CHECK(s.kappa == 1);
@@ -59,7 +51,7 @@ static void test_axis(void) {
 }
 
 static void test_scans(void) {
-  afsim_lsa_problem pb = paper_problem(0, 1);
+  afsim_lsa_problem pb = paper_at(0, 1);
   afsim_lsa_search s = {.param = AFSIM_LSA_PE, .from = 0, .to = 200, .scan = 200, .tol = 1e-10};
   afsim_lsa_boundary_scan sc;
   afsim_error err;
@@ -77,7 +69,7 @@ static void test_scans(void) {
   CHECK(sc.along == (int)AFSIM_LSA_R && sc.count == 5 && sc.fit_stable.points == 5);
   long evals = 0;
   for (size_t i = 0; i < sc.count; i++) {
-    afsim_lsa_problem at = paper_problem(0, afsim_lsa_axis_value(&along, i));
+    afsim_lsa_problem at = paper_at(0, afsim_lsa_axis_value(&along, i));
     CHECK(sc.values[i] == afsim_lsa_axis_value(&along, i));
     CHECK_CLOSE(sc.b[i].stable_to_unstable, afsim_lsa_pe_onset(&at, NULL, NULL, NULL), 1e-8);
     evals += sc.b[i].evaluations;
@@ -95,6 +87,13 @@ static void test_scans(void) {
 }
 
 int main(void) {
+  afsim_config cfg;
+  afsim_error err;
+  afsim_config_defaults(&cfg);
+  CHECK(afsim_config_finalize(&cfg, &err) == AFSIM_OK);
+  afsim_lsa_problem_from_config(&paper, &cfg);
+  CHECK(afsim_lsa_problem_set_modes(&paper, 0, 6, 0, &err) == AFSIM_OK);
+  CHECK(paper.model.alpha == 0.1 && paper.model.beta == 3 && paper.L == 150);
   test_summary();
   test_axis();
   test_scans();

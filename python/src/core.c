@@ -189,16 +189,19 @@ static int config_init(afpy_config *self, PyObject *args, PyObject *kw) {
   return 0;
 }
 
-static PyObject *config_get(afpy_config *self, PyObject *arg) {
+/* The index of the key arg names (SECTION.KEY or a unique bare KEY), or -1 with KeyError set. */
+static int key_index(PyObject *arg) {
   const char *key = PyUnicode_AsUTF8(arg);
-  if (!key) return NULL;
+  if (!key) return -1;
   afsim_error err;
   int i = afsim_config_find_key(key, &err);
-  if (i < 0) {
-    PyErr_SetString(PyExc_KeyError, err.msg);
-    return NULL;
-  }
-  return afpy_key_value(&self->cfg, i);
+  if (i < 0) PyErr_SetString(PyExc_KeyError, err.msg);
+  return i;
+}
+
+static PyObject *config_get(afpy_config *self, PyObject *arg) {
+  int i = key_index(arg);
+  return i < 0 ? NULL : afpy_key_value(&self->cfg, i);
 }
 
 static PyObject *config_dict(afpy_config *self, PyObject *unused) {
@@ -216,15 +219,8 @@ static PyObject *config_to_ini(afpy_config *self, PyObject *unused) {
 }
 
 static PyObject *config_is_set(afpy_config *self, PyObject *arg) {
-  const char *key = PyUnicode_AsUTF8(arg);
-  if (!key) return NULL;
-  afsim_error err;
-  int i = afsim_config_find_key(key, &err);
-  if (i < 0) {
-    PyErr_SetString(PyExc_KeyError, err.msg);
-    return NULL;
-  }
-  return PyBool_FromLong(self->cfg.is_set[i]);
+  int i = key_index(arg);
+  return i < 0 ? NULL : PyBool_FromLong(self->cfg.is_set[i]);
 }
 
 static PyMethodDef config_methods[] = {
