@@ -113,39 +113,6 @@ void cli_summary(int quiet, const char *fmt, ...) {
   va_end(ap);
 }
 
-int cli_is_help(const char *arg) { return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0; }
-
-int cli_take_jobs(const char *cmd, int argc, char **argv, int *i, long *jobs) {
-  const char *a = argv[*i], *v = NULL, *name = "--jobs";
-  if (strcmp(a, "--jobs") == 0 || strcmp(a, "--threads") == 0 || strcmp(a, "-j") == 0) {
-    if (*i + 1 >= argc) return cli_fail(cmd, AFSIM_ERR_INPUT, "%s needs a value N (runs or threads at once)", a);
-    name = a;
-    v = argv[++*i];
-  } else if (strncmp(a, "--jobs=", 7) == 0) {
-    v = a + 7;
-  } else if (strncmp(a, "--threads=", 10) == 0) {
-    name = "--threads";
-    v = a + 10;
-  } else {
-    return 0;
-  }
-  if (!cli_parse_long(v, jobs) || *jobs < 1 || *jobs > 4096)
-    return cli_fail(cmd, AFSIM_ERR_INPUT, "%s '%s': must be an integer from 1 to 4096", name, v);
-  return 1;
-}
-
-int cli_take_transient(const char *cmd, int argc, char **argv, int *i, const char *const *aliases, double *t0) {
-  const char *a = argv[*i];
-  int match = strcmp(a, "--transient") == 0;
-  for (const char *const *p = aliases; !match && p && *p; p++) match = strcmp(a, *p) == 0;
-  if (!match) return 0;
-  if (*i + 1 >= argc) return cli_fail(cmd, AFSIM_ERR_INPUT, "%s needs a value T0 (start of the analysis window)", a);
-  const char *v = argv[++*i];
-  if (!cli_parse_double(v, t0) || *t0 < 0)
-    return cli_fail(cmd, AFSIM_ERR_INPUT, "%s '%s': must be a number >= 0 (start of the analysis window)", a, v);
-  return 1;
-}
-
 int cli_check_range_spec(const char *cmd, const char *opt, const char *spec, const char *example) {
   if (!spec || !strchr(spec, ':') || strchr(spec, '=')) return 0;
   int colons = 0;
@@ -153,18 +120,6 @@ int cli_check_range_spec(const char *cmd, const char *opt, const char *spec, con
   if (colons == 3) return 0;
   return cli_fail(cmd, AFSIM_ERR_INPUT, "%s %s: %s (write KEY:start:stop:count, e.g. %s)", opt, spec,
                   colons == 2 ? "the count is missing" : "expected KEY:start:stop:count", example);
-}
-
-int cli_take_config_path(const char *cmd, cli_config_args *a, const char *arg) {
-  struct stat sb;
-  int exists = stat(arg, &sb) == 0;
-  if (!exists && strchr(arg, '=') && arg[0] != '=')
-    return cli_fail(cmd, AFSIM_ERR_INPUT, "'%s' is not a config file: to set a key write --set %s", arg, arg);
-  if (a->config_path)
-    return cli_fail(cmd, AFSIM_ERR_INPUT, "unexpected argument '%s' (one config file at most; keys go in --set KEY=VALUE)",
-                    arg);
-  a->config_path = arg;
-  return 0;
 }
 
 int cli_check_output(const char *cmd, const char *what, const char *path) {
@@ -198,22 +153,6 @@ int cli_check_prefix(const char *cmd, const char *what, const char *prefix) {
 }
 
 int cli_fail_err(const char *cmd, const afsim_error *err) { return cli_fail(cmd, err->status, "%s", err->msg); }
-
-int cli_take_set(cli_config_args *a, int argc, char **argv, int *i) {
-  const char *arg = argv[*i];
-  const char *value = NULL;
-  if (strcmp(arg, "--set") == 0) {
-    if (*i + 1 >= argc) return -1;
-    value = argv[++*i];
-  } else if (strncmp(arg, "--set=", 6) == 0) {
-    value = arg + 6;
-  } else {
-    return 0;
-  }
-  if (a->nsets >= (int)(sizeof a->sets / sizeof a->sets[0])) return -1;
-  a->sets[a->nsets++] = value;
-  return 1;
-}
 
 afsim_status cli_load_config(const cli_config_args *a, afsim_config *cfg, afsim_error *err) {
   afsim_status st;
@@ -331,118 +270,84 @@ void json_finish(json_writer *j) {
   fflush(j->f);
 }
 
-/* ---- option tables ---- */
-
-static int opt_matches(const cli_opt *o, const char *arg, const char **inline_value) {
-  *inline_value = NULL;
-  const char *names[2] = {o->name, o->alias};
-  for (int q = 0; q < 2; q++) {
-    if (!names[q]) continue;
-    size_t n = strlen(names[q]);
-    if (strcmp(arg, names[q]) == 0) return 1;
-    if (o->kind != CLI_OPT_FLAG && strncmp(arg, names[q], n) == 0 && arg[n] == '=' && names[q][1] == '-') {
-      *inline_value = arg + n + 1;
-      return 1;
-    }
-  }
-  return 0;
-}
-
-static int opt_range_text(const cli_opt *o, char *buf, size_t len) {
-  if (o->kind == CLI_OPT_DOUBLE) {
-    if (o->max >= 1e300 && o->min <= -1e300) return snprintf(buf, len, "a number");
-    if (o->max >= 1e300 && o->min > 0 && o->min < 1e-200) return snprintf(buf, len, "a number > 0");
-    if (o->max >= 1e300) return snprintf(buf, len, "a number >= %g", o->min);
-    if (o->min <= -1e300) return snprintf(buf, len, "a number <= %g", o->max);
-    return snprintf(buf, len, "a number in [%g, %g]", o->min, o->max);
-  }
-  if (o->max >= 1e18) return snprintf(buf, len, "an integer >= %.0f", o->min);
-  return snprintf(buf, len, "an integer from %.0f to %.0f", o->min, o->max);
-}
-
-static int opt_take(const char *cmd, const cli_opt *o, const char *given, const char *v) {
-  char need[96];
-  opt_range_text(o, need, sizeof need);
-  switch (o->kind) {
-    case CLI_OPT_FLAG: *(int *)o->dest = 1; return 0;
-    case CLI_OPT_STRING: *(const char **)o->dest = v; return 0;
-    case CLI_OPT_DOUBLE: {
-      double d;
-      if (!cli_parse_double(v, &d) || d < o->min || d > o->max)
-        return cli_fail(cmd, AFSIM_ERR_INPUT, "%s '%s': must be %s", given, v, need);
-      *(double *)o->dest = d;
-      return 0;
-    }
-    case CLI_OPT_INT:
-    case CLI_OPT_LONG:
-    case CLI_OPT_SIZE: {
-      long x;
-      if (!cli_parse_long(v, &x) || (double)x < o->min || (double)x > o->max)
-        return cli_fail(cmd, AFSIM_ERR_INPUT, "%s '%s': must be %s", given, v, need);
-      if (o->kind == CLI_OPT_INT) *(int *)o->dest = (int)x;
-      else if (o->kind == CLI_OPT_LONG) *(long *)o->dest = x;
-      else *(size_t *)o->dest = (size_t)x;
-      return 0;
-    }
-  }
-  return 0;
-}
-
-int cli_parse(const char *cmd, const cli_opt *opts, size_t nopts, cli_config_args *ca, int argc, char **argv,
-              int *help) {
-  *help = 0;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    int taken = cli_take_set(ca, argc, argv, &i);
-    if (taken < 0) return cli_fail(cmd, AFSIM_ERR_INPUT, "--set needs SECTION.KEY=VALUE");
-    if (taken) continue;
-    if (cli_is_help(a)) {
-      *help = 1;
-      return 0;
-    }
-    const cli_opt *o = NULL;
-    const char *v = NULL;
-    for (size_t k = 0; k < nopts && !o; k++)
-      if (opt_matches(&opts[k], a, &v)) o = &opts[k];
-    if (o) {
-      if (o->kind != CLI_OPT_FLAG && !v) {
-        if (i + 1 >= argc) return cli_fail(cmd, AFSIM_ERR_INPUT, "%s needs a value %s", a, o->meta ? o->meta : "");
-        v = argv[++i];
-      }
-      char given[64];
-      snprintf(given, sizeof given, "%.*s", (int)strcspn(a, "="), a);
-      int rc = opt_take(cmd, o, given, v);
-      if (rc) return rc;
-    } else if (a[0] == '-' && a[1]) {
-      return cli_fail(cmd, AFSIM_ERR_INPUT, "unknown option '%s' (see afsim %s --help)", a, cmd);
-    } else {
-      int rc = cli_take_config_path(cmd, ca, a);
-      if (rc) return rc;
-    }
-  }
-  return 0;
-}
-
-void cli_opt_help(FILE *f, const cli_opt *opts, size_t nopts) {
-  for (size_t k = 0; k < nopts; k++) {
-    const cli_opt *o = &opts[k];
-    char head[96];
-    int w = snprintf(head, sizeof head, "  %s%s%s", o->name, o->meta ? " " : "", o->meta ? o->meta : "");
-    if (w < 0) continue;
-    fprintf(f, "%-22s", head);
-    if ((size_t)w >= 22) fprintf(f, "\n%-22s", "");
-    fputc(' ', f);
-    for (const char *p = o->help; *p; p++) {
-      fputc(*p, f);
-      if (*p == '\n' && p[1]) fprintf(f, "%-23s", "");
-    }
-    if (o->alias) fprintf(f, " (also %s)", o->alias);
-    fputc('\n', f);
-  }
-}
-
 void cli_progress_bar(char bar[31], double frac) {
   int filled = (int)(frac * 30);
   for (int i = 0; i < 30; i++) bar[i] = i < filled ? '#' : '.';
   bar[30] = '\0';
+}
+
+void json_kd(json_writer *j, const char *key, double v) {
+  json_key(j, key);
+  json_double(j, v);
+}
+void json_kl(json_writer *j, const char *key, long long v) {
+  json_key(j, key);
+  json_long(j, v);
+}
+void json_ks(json_writer *j, const char *key, const char *v) {
+  json_key(j, key);
+  json_string(j, v);
+}
+void json_kb(json_writer *j, const char *key, int v) {
+  json_key(j, key);
+  json_bool(j, v);
+}
+void json_ks_or_null(json_writer *j, const char *key, const char *v) {
+  json_key(j, key);
+  if (v) json_string(j, v);
+  else json_null(j);
+}
+
+/* ---- file names, signals, progress lines ---- */
+
+int cli_check_extension(const char *cmd, const char *what, const char *path, const char *noun, const char *exts) {
+  if (!path) return 0;
+  const char *dot = strrchr(path, '.');
+  size_t total = 0, count = 0, used = 0;
+  for (const char *p = exts; *p; p += strspn(p, " ")) {
+    total++;
+    p += strcspn(p, " ");
+  }
+  char list[128] = ""; /* ".png, .svg or .pdf" */
+  for (const char *p = exts; *p; p += strspn(p, " ")) {
+    size_t n = strcspn(p, " ");
+    if (dot && strlen(dot + 1) == n && strncmp(dot + 1, p, n) == 0) return 0;
+    const char *sep = ++count == 1 ? "" : count == total ? " or " : ", ";
+    int w = snprintf(list + used, sizeof list - used, "%s.%.*s", sep, (int)n, p);
+    if (w > 0 && (size_t)w < sizeof list - used) used += (size_t)w;
+    p += n;
+  }
+  return cli_fail(cmd, AFSIM_ERR_INPUT, "%s %s: the %s must end in %s", what, path, noun, list);
+}
+
+int cli_check_figure(const char *cmd, const char *path) {
+  return cli_check_extension(cmd, "--png", path, "figure", "png svg pdf");
+}
+
+volatile sig_atomic_t cli_stop = 0, cli_stop_signal = 0;
+
+static void on_stop_signal(int sig) {
+  cli_stop_signal = sig;
+  cli_stop = 1; /* the library finishes the current step and closes its files */
+}
+
+void cli_catch_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
+
+int cli_interrupted_code(void) { return cli_stop_signal == SIGTERM ? 143 : 130; }
+
+void cli_progress_end(cli_progress *p) {
+  if (p->drawn) fputc('\n', stderr);
+  p->drawn = 0;
+}
+
+void cli_eta_text(char eta[32], double eta_s) {
+  if (isfinite(eta_s)) snprintf(eta, 32, "%.0f s", eta_s);
+  else snprintf(eta, 32, "  -  ");
 }

@@ -3,6 +3,7 @@
 #ifndef AFSIM_APP_CLI_H
 #define AFSIM_APP_CLI_H
 
+#include <signal.h>
 #include <stdio.h>
 
 #include "afsim/config.h"
@@ -35,26 +36,10 @@ void cli_progress_bar(char bar[31], double frac);
 /* Human summaries go to stderr unless --quiet; data (tables, JSON) to stdout. */
 void cli_summary(int quiet, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Shared options. Each returns 1 if argv[*i] was the option (its value taken, *i advanced),
- * 0 if argv[*i] is something else, or CLI_BAD_INPUT after printing why its value is bad.
- *   --jobs N (alias --threads N): work in parallel, an integer 1..4096
- *   --transient T0 (aliases given by the command, e.g. "--tmin"): start of the analysis
- *     window, a number >= 0 */
-int cli_take_jobs(const char *cmd, int argc, char **argv, int *i, long *jobs);
-int cli_take_transient(const char *cmd, int argc, char **argv, int *i, const char *const *aliases, double *t0);
-
 /* A KEY:start:stop:count value (of --x, --y, --along, --vary): if it has the form KEY:a:b
  * (the count missing) or too many fields, say so. Returns 0 or the exit code (printed).
  * Values without ':' (KEY=v1,v2 lists) pass. */
 int cli_check_range_spec(const char *cmd, const char *opt, const char *spec, const char *example);
-
-/* argv[*i] is --help or -h. */
-int cli_is_help(const char *arg);
-
-/* A positional argument taken as the config file: refuse KEY=VALUE (suggesting --set) and a
- * second file. Returns 0 when taken, else the exit code after printing why. */
-struct cli_config_args;
-int cli_take_config_path(const char *cmd, struct cli_config_args *a, const char *arg);
 
 /* An output path checked before any work: not a directory, its directory exists and is
  * writable. what names the option ("-o", "--png"). Returns 0 or the exit code (printed). */
@@ -68,10 +53,6 @@ typedef struct cli_config_args {
   const char *sets[256];   /* --set assignments in order */
   int nsets;
 } cli_config_args;
-
-/* If argv[*i] is "--set" (with argv[*i+1]) or "--set=K=V", record it, advance *i and
- * return 1; return -1 if its value is missing; 0 if argv[*i] is something else. */
-int cli_take_set(cli_config_args *a, int argc, char **argv, int *i);
 
 /* Defaults, then the config file, then the --set assignments, then finalize. */
 afsim_status cli_build_config(const cli_config_args *a, afsim_config *cfg, afsim_error *err);
@@ -88,37 +69,6 @@ int cli_parse_long(const char *text, long *v);
 /* The directory part of a path or file prefix ("." if it has none) exists and is writable:
  * checked before long work, so that a bad output path is bad input, not a late failure. */
 int cli_dir_writable(const char *path);
-
-/* One option table per subcommand drives its parsing and its --help (name, argument parser,
- * destination, help text). cli_parse() also takes --set, --help, a config path (a positional
- * argument; KEY=VALUE refused with a hint), and reports a bad value naming the option and its
- * allowed range. Numbers are parsed strictly (the whole text; finite; in [min, max]). */
-typedef enum cli_opt_kind {
-  CLI_OPT_FLAG,   /* int *dest = 1 */
-  CLI_OPT_STRING, /* const char **dest = the argument */
-  CLI_OPT_DOUBLE, /* double *dest */
-  CLI_OPT_INT,    /* int *dest */
-  CLI_OPT_LONG,   /* long *dest */
-  CLI_OPT_SIZE    /* size_t *dest */
-} cli_opt_kind;
-
-typedef struct cli_opt {
-  const char *name;  /* "--vary" */
-  const char *alias; /* another accepted name ("-o", or an old name such as "--threads"), or NULL */
-  const char *meta;  /* the argument in --help ("KEY:A:B:N"); NULL for a flag */
-  cli_opt_kind kind;
-  void *dest;
-  double min, max;   /* numbers: the allowed range, inclusive */
-  const char *help;  /* text for --help (may hold newlines; continuation lines are indented) */
-} cli_opt;
-
-/* Parse argv[1..] against the table. Returns 0 when parsed (*help set if --help was seen:
- * print the usage and exit 0), else the exit code after printing why. */
-int cli_parse(const char *cmd, const cli_opt *opts, size_t nopts, cli_config_args *ca, int argc, char **argv,
-              int *help);
-
-/* The options of a table, one per line (name, alias, argument, help), for --help. */
-void cli_opt_help(FILE *f, const cli_opt *opts, size_t nopts);
 
 /* Minimal JSON writer on a FILE: objects, arrays, keys and scalars; commas are handled. */
 typedef struct json_writer {
@@ -139,5 +89,35 @@ void json_string(json_writer *j, const char *s);
 void json_bool(json_writer *j, int v);
 void json_null(json_writer *j);
 void json_finish(json_writer *j); /* newline */
+/* "key": value pairs; json_ks_or_null writes null for a NULL string */
+void json_kd(json_writer *j, const char *key, double v);
+void json_kl(json_writer *j, const char *key, long long v);
+void json_ks(json_writer *j, const char *key, const char *v);
+void json_kb(json_writer *j, const char *key, int v);
+void json_ks_or_null(json_writer *j, const char *key, const char *v);
+
+/* A file name ends in one of the extensions exts ("png svg pdf", space-separated); if not,
+ * print "WHAT PATH: the WHAT_FILE must end in LIST" (LIST as in the old messages:
+ * ".png, .svg or .pdf") and return the exit code; 0 if it does or path is NULL. */
+int cli_check_extension(const char *cmd, const char *what, const char *path, const char *noun, const char *exts);
+/* --png FILE of run, lsa, boundary, phase, bifurcation: .png, .svg or .pdf */
+int cli_check_figure(const char *cmd, const char *path);
+
+/* SIGINT and SIGTERM set cli_stop (the library's stop flag: runs stop within a step) and
+ * cli_stop_signal (which one came). */
+extern volatile sig_atomic_t cli_stop, cli_stop_signal;
+void cli_catch_signals(void);
+/* The exit code of an interrupted command: 143 after SIGTERM, else 130. */
+int cli_interrupted_code(void);
+
+/* A progress line on stderr: drawn only when enabled (a terminal, not --quiet); cli_progress_end
+ * ends a drawn line. cli_eta_text writes "12 s" or "  -  " (unknown). */
+typedef struct cli_progress {
+  int enabled, drawn;
+} cli_progress;
+void cli_progress_end(cli_progress *p);
+void cli_eta_text(char eta[32], double eta_s);
+
+#include "cli_opt.h"
 
 #endif

@@ -11,63 +11,90 @@
 #include "cli.h"
 #include "commands.h"
 
-static void analyze_usage(FILE *f) {
-  fprintf(f,
-          "usage: afsim analyze RUN.h5 [--transient T0] [--tmax T1] [--site X] [--psd] [--svd] [--incoherence]\n"
-          "                     [--peaks] [--classify] [--all] [--png-prefix P] [--json] [-o FILE.h5] [--quiet]\n"
-          "                     [options]\n\n"
-          "Diagnostics of an afsim run over the window [T0, T1] (default: the second half of the run). With no\n"
-          "measure named, all are computed. 2D runs: the horizontal section at output.section_y.\n\n"
-          "  --transient T0    start of the analysis window (old name --tmin); --tmax T1: its end\n"
-          "  --site X          site of the time series, PSD and attractor: the grid point nearest x = X\n"
-          "                    (default L/2)\n"
-          "  --psd             temporal PSD at the site (Welch, Hann) and spatial power spectrum: peak\n"
-          "                    frequency and wavenumber\n"
-          "  --svd             SVD/POD of the kymograph, raw (as the paper) and centred (time mean removed):\n"
-          "                    energies Y_j, modes for 97 %% and 99 %%, reconstruction error\n"
-          "  --incoherence     local mean mu(x); strength of incoherence S (paper, and Gopal et al. 2014)\n"
-          "  --peaks           peaks above a prominence, tracked: merging and emerging events\n"
-          "  --classify        homogeneous | stationary | pulsatory | chimera | merging-emerging | chaotic\n"
-          "  --all             every measure\n"
-          "  --png-prefix P    figures P_kymograph.png, P_series, P_attractor, P_snapshot, P_psd,\n"
-          "                    P_localmean, P_peaks, P_svd_raw, P_svd_centered\n"
-          "  --json            one JSON object on stdout (otherwise a summary on stderr)\n"
-          "  --quiet           no summary\n"
-          "  -o FILE.h5        results (arrays and scalars) as HDF5\n\n"
-          "options (defaults in docs/analysis.md):\n"
-          "  --delta D         band half-width of the paper's S (0.05)\n"
-          "  --bin N           Gopal et al. bin size in sites (16)\n"
-          "  --gopal-delta D   Gopal et al. threshold; negative: |D| x (max A - min A) (-0.05)\n"
-          "  --segment M       Welch segment length in samples (largest power of 2 <= n/4)\n"
-          "  --prominence P    peak prominence (0.1)\n"
-          "  --max-jump J      largest peak displacement between samples (1.0)\n"
-          "  --merge-radius R  distance within which a vanishing peak has merged (2.0)\n"
-          "  --modes N         modes of the SVD reconstruction (3)\n"
-          "  --lyapunov L      largest Lyapunov exponent for --classify (default: the run's, if stored)\n\n"
-          "exit codes: 0 ok, 2 bad input (not an afsim run, missing dataset, empty window, site outside the\n"
-          "domain, bad option; nothing is written)\n");
+static const char usage[] =
+    "usage: afsim analyze RUN.h5 [--transient T0] [--tmax T1] [--site X] [--psd] [--svd] [--incoherence]\n"
+    "                     [--peaks] [--classify] [--all] [--png-prefix P] [--json] [-o FILE.h5] [--quiet]\n"
+    "                     [options]\n\n"
+    "Diagnostics of an afsim run over the window [T0, T1] (default: the second half of the run). With no\n"
+    "measure named, all are computed. 2D runs: the horizontal section at output.section_y.\n"
+    "Defaults of the options: docs/analysis.md.";
+
+static const char footer[] =
+    "exit codes: 0 ok, 2 bad input (not an afsim run, missing dataset, empty window, site outside the\n"
+    "domain, bad option; nothing is written)";
+
+typedef struct analyze_args {
+  afsim_analysis_opts o;
+  const char *run, *prefix, *output;
+  int json, quiet;
+  int psd, svd, incoherence, peaks, classify, all; /* the measures named */
+} analyze_args;
+
+#define NUMBER(nm, mt, dst, text)                                                                             \
+  {.name = nm, .meta = mt, .kind = CLI_OPT_DOUBLE, .dest = (dst), .min = -CLI_BIG, .max = CLI_BIG,              \
+   .bad = "not a number", .help = text}
+#define COUNT(nm, mt, dst, text)                                                                              \
+  {.name = nm, .meta = mt, .kind = CLI_OPT_SIZE, .dest = (dst), .min = 1, .max = 1e18,                          \
+   .bad = "must be a whole number >= 1", .help = text}
+#define MEASURE(nm, dst, text) {.name = nm, .kind = CLI_OPT_FLAG, .dest = (dst), .help = text}
+
+static size_t analyze_rows(analyze_args *a, cli_opt *rows) {
+  afsim_analysis_opts *o = &a->o;
+  const cli_opt table[] = {
+      CLI_ROW_TRANSIENT("--tmin", &o->tmin, "start of the analysis window"),
+      NUMBER("--tmax", "T1", &o->tmax, "its end"),
+      NUMBER("--site", "X", &o->site, "site of the time series, PSD and attractor: the grid point nearest x = X\n(default L/2)"),
+      MEASURE("--psd", &a->psd, "temporal PSD at the site (Welch, Hann) and spatial power spectrum: peak\n"
+                                "frequency and wavenumber"),
+      MEASURE("--svd", &a->svd, "SVD/POD of the kymograph, raw (as the paper) and centred (time mean removed):\n"
+                                "energies Y_j, modes for 97 % and 99 %, reconstruction error"),
+      MEASURE("--incoherence", &a->incoherence, "local mean mu(x); strength of incoherence S (paper, and Gopal et al. 2014)"),
+      MEASURE("--peaks", &a->peaks, "peaks above a prominence, tracked: merging and emerging events"),
+      MEASURE("--classify", &a->classify, "homogeneous | stationary | pulsatory | chimera | merging-emerging | chaotic"),
+      MEASURE("--all", &a->all, "every measure"),
+      {.name = "--png-prefix", .meta = "P", .kind = CLI_OPT_STRING, .dest = &a->prefix,
+       .help = "figures P_kymograph.png, P_series, P_attractor, P_snapshot, P_psd,\n"
+               "P_localmean, P_peaks, P_svd_raw, P_svd_centered"},
+      CLI_ROW_JSON(&a->json, "one JSON object on stdout (otherwise a summary on stderr)"),
+      CLI_ROW_QUIET(&a->quiet, "no summary"),
+      {.name = "-o", .alias = "--output", .meta = "FILE.h5", .kind = CLI_OPT_STRING, .dest = &a->output,
+       .help = "results (arrays and scalars) as HDF5"},
+      NUMBER("--delta", "D", &o->delta, "band half-width of the paper's S (0.05)"),
+      COUNT("--bin", "N", &o->gopal_bin, "Gopal et al. bin size in sites (16)"),
+      NUMBER("--gopal-delta", "D", &o->gopal_delta, "Gopal et al. threshold; negative: |D| x (max A - min A) (-0.05)"),
+      COUNT("--segment", "M", &o->welch.segment, "Welch segment length in samples (largest power of 2 <= n/4)"),
+      NUMBER("--prominence", "P", &o->peaks.prominence, "peak prominence (0.1)"),
+      NUMBER("--max-jump", "J", &o->peaks.max_jump, "largest peak displacement between samples (1.0)"),
+      NUMBER("--merge-radius", "R", &o->peaks.merge_radius, "distance within which a vanishing peak has merged (2.0)"),
+      COUNT("--modes", "N", &o->reconstruct_modes, "modes of the SVD reconstruction (3)"),
+      NUMBER("--lyapunov", "L", &o->lyapunov, "largest Lyapunov exponent for --classify (default: the run's, if stored)"),
+  };
+  return CLI_ROWS_COPY(rows, table);
 }
 
-/* A number option: strict parse. */
-static int take_number(const char *opt, const char *text, double *v) {
-  char *end;
-  *v = strtod(text, &end);
-  if (end == text || *end || !isfinite(*v)) {
-    cli_fail("analyze", AFSIM_ERR_INPUT, "%s '%s': not a number", opt, text);
-    return 0;
-  }
-  return 1;
+/* The run file: one. */
+static int take_run(const char *cmd, void *ctx, const char *arg) {
+  analyze_args *a = ctx;
+  if (a->run) return cli_fail(cmd, AFSIM_ERR_INPUT, "unexpected argument '%s' (one run file)", arg);
+  a->run = arg;
+  return 0;
 }
 
-static int take_count(const char *opt, const char *text, size_t *v) {
-  double d;
-  if (!take_number(opt, text, &d)) return 0;
-  if (!(d >= 1) || d != floor(d)) {
-    cli_fail("analyze", AFSIM_ERR_INPUT, "%s '%s': must be a whole number >= 1", opt, text);
-    return 0;
-  }
-  *v = (size_t)d;
-  return 1;
+static int analyze_validate(analyze_args *a) {
+  static const char *const cmd = "analyze";
+  const afsim_peak_opts *p = &a->o.peaks;
+  if (!(p->prominence >= 0)) return cli_fail(cmd, AFSIM_ERR_INPUT, "--prominence %g must be >= 0", p->prominence);
+  if (!(p->max_jump > 0)) return cli_fail(cmd, AFSIM_ERR_INPUT, "--max-jump %g must be > 0", p->max_jump);
+  if (!(p->merge_radius >= 0)) return cli_fail(cmd, AFSIM_ERR_INPUT, "--merge-radius %g must be >= 0", p->merge_radius);
+  if (!a->run) return cli_fail(cmd, AFSIM_ERR_INPUT, "no run file given (see afsim analyze --help)");
+  if (cli_check_extension(cmd, "-o", a->output, "results file", "h5") || cli_check_output(cmd, "-o", a->output) ||
+      cli_check_prefix(cmd, "--png-prefix", a->prefix))
+    return CLI_BAD_INPUT;
+  unsigned m = (a->psd ? AFSIM_ANALYZE_PSD : 0) | (a->svd ? AFSIM_ANALYZE_SVD : 0) |
+               (a->incoherence ? AFSIM_ANALYZE_INCOHERENCE : 0) | (a->peaks ? AFSIM_ANALYZE_PEAKS : 0) |
+               (a->classify ? AFSIM_ANALYZE_CLASSIFY : 0) | (a->all ? AFSIM_ANALYZE_ALL : 0);
+  a->o.measures = m ? m : AFSIM_ANALYZE_ALL;
+  return CLI_OK;
 }
 
 /* The report of the measures (afsim_analysis_report) as JSON. */
@@ -165,109 +192,31 @@ static void print_summary(const afsim_analysis *a) {
 }
 
 int cmd_analyze(int argc, char **argv) {
-  afsim_analysis_opts o;
-  afsim_analysis_defaults(&o);
-  const char *run = NULL, *prefix = NULL, *output = NULL;
-  int json = 0, quiet = 0;
-  unsigned measures = 0;
-  static const char *const transient_aliases[] = {"--tmin", NULL};
-  cli_begin("analyze", argc, argv);
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-    double d;
-    int taken = cli_take_transient("analyze", argc, argv, &i, transient_aliases, &o.tmin);
-    if (taken == 1) continue;
-    if (taken) return taken;
-    if (cli_is_help(a)) {
-      analyze_usage(stdout);
-      return CLI_OK;
-    } else if (strcmp(a, "--psd") == 0) {
-      measures |= AFSIM_ANALYZE_PSD;
-    } else if (strcmp(a, "--svd") == 0) {
-      measures |= AFSIM_ANALYZE_SVD;
-    } else if (strcmp(a, "--incoherence") == 0) {
-      measures |= AFSIM_ANALYZE_INCOHERENCE;
-    } else if (strcmp(a, "--peaks") == 0) {
-      measures |= AFSIM_ANALYZE_PEAKS;
-    } else if (strcmp(a, "--classify") == 0) {
-      measures |= AFSIM_ANALYZE_CLASSIFY;
-    } else if (strcmp(a, "--all") == 0) {
-      measures |= AFSIM_ANALYZE_ALL;
-    } else if (strcmp(a, "--json") == 0) {
-      json = 1;
-    } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
-      quiet = 1;
-    } else if (v && strcmp(a, "--png-prefix") == 0) {
-      prefix = argv[++i];
-    } else if (v && (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0)) {
-      output = argv[++i];
-    } else if (v && strcmp(a, "--tmax") == 0) {
-      if (!take_number(a, argv[++i], &o.tmax)) return CLI_BAD_INPUT;
-    } else if (v && strcmp(a, "--site") == 0) {
-      if (!take_number(a, argv[++i], &o.site)) return CLI_BAD_INPUT;
-    } else if (v && strcmp(a, "--delta") == 0) {
-      if (!take_number(a, argv[++i], &o.delta)) return CLI_BAD_INPUT;
-    } else if (v && strcmp(a, "--gopal-delta") == 0) {
-      if (!take_number(a, argv[++i], &o.gopal_delta)) return CLI_BAD_INPUT;
-    } else if (v && strcmp(a, "--bin") == 0) {
-      if (!take_count(a, argv[++i], &o.gopal_bin)) return CLI_BAD_INPUT;
-    } else if (v && strcmp(a, "--segment") == 0) {
-      if (!take_count(a, argv[++i], &o.welch.segment)) return CLI_BAD_INPUT;
-    } else if (v && strcmp(a, "--modes") == 0) {
-      if (!take_count(a, argv[++i], &o.reconstruct_modes)) return CLI_BAD_INPUT;
-    } else if (v && strcmp(a, "--prominence") == 0) {
-      if (!take_number(a, argv[++i], &d)) return CLI_BAD_INPUT;
-      if (!(d >= 0)) return cli_fail("analyze", AFSIM_ERR_INPUT, "--prominence %g must be >= 0", d);
-      o.peaks.prominence = d;
-    } else if (v && strcmp(a, "--max-jump") == 0) {
-      if (!take_number(a, argv[++i], &d)) return CLI_BAD_INPUT;
-      if (!(d > 0)) return cli_fail("analyze", AFSIM_ERR_INPUT, "--max-jump %g must be > 0", d);
-      o.peaks.max_jump = d;
-    } else if (v && strcmp(a, "--merge-radius") == 0) {
-      if (!take_number(a, argv[++i], &d)) return CLI_BAD_INPUT;
-      if (!(d >= 0)) return cli_fail("analyze", AFSIM_ERR_INPUT, "--merge-radius %g must be >= 0", d);
-      o.peaks.merge_radius = d;
-    } else if (v && strcmp(a, "--lyapunov") == 0) {
-      if (!take_number(a, argv[++i], &o.lyapunov)) return CLI_BAD_INPUT;
-    } else if (a[0] == '-') {
-      return cli_fail("analyze", AFSIM_ERR_INPUT, "unknown or incomplete option '%s' (see afsim analyze --help)", a);
-    } else if (!run) {
-      run = a;
-    } else {
-      return cli_fail("analyze", AFSIM_ERR_INPUT, "unexpected argument '%s' (one run file)", a);
-    }
-  }
-  if (!run) return cli_fail("analyze", AFSIM_ERR_INPUT, "no run file given (see afsim analyze --help)");
-  if (output) {
-    size_t n = strlen(output);
-    if (n < 3 || strcmp(output + n - 3, ".h5") != 0)
-      return cli_fail("analyze", AFSIM_ERR_INPUT, "-o %s: the results file must end in .h5", output);
-  }
-  if (cli_check_output("analyze", "-o", output) || cli_check_prefix("analyze", "--png-prefix", prefix))
-    return CLI_BAD_INPUT;
-  o.measures = measures ? measures : AFSIM_ANALYZE_ALL;
-
-  afsim_analysis a;
+  analyze_args a = {0};
+  afsim_analysis_defaults(&a.o);
+  cli_opt rows[32];
+  cli_spec spec = {.cmd = "analyze", .usage = usage, .footer = footer, .opts = rows, .nopts = analyze_rows(&a, rows),
+                   .unknown = "unknown or incomplete option", .positional = take_run, .positional_ctx = &a};
+  int help;
+  cli_begin(spec.cmd, argc, argv);
+  int rc = cli_parse(&spec, argc, argv, &help);
+  if (rc || help || (rc = analyze_validate(&a)) != CLI_OK) return rc;
+  afsim_analysis an;
   afsim_error err;
-  afsim_status st = afsim_analyze_run(run, &o, &a, &err);
-  if (st != AFSIM_OK) return cli_fail_err("analyze", &err);
-  if (output && (st = afsim_analysis_write(&a, output, &err)) != AFSIM_OK) {
-    afsim_analysis_free(&a);
-    return cli_fail_err("analyze", &err);
-  }
-  if (prefix && (st = afsim_analysis_plot(&a, prefix, &err)) != AFSIM_OK) {
-    afsim_analysis_free(&a);
-    return cli_fail_err("analyze", &err);
+  if (afsim_analyze_run(a.run, &a.o, &an, &err) != AFSIM_OK) return cli_fail_err(spec.cmd, &err);
+  if ((a.output && afsim_analysis_write(&an, a.output, &err) != AFSIM_OK) ||
+      (a.prefix && afsim_analysis_plot(&an, a.prefix, &err) != AFSIM_OK)) {
+    afsim_analysis_free(&an);
+    return cli_fail_err(spec.cmd, &err);
   }
   resolution_info ri;
-  afsim_resolution_read(run, &ri);
-  warn_resolution(run, &ri);
-  if (json) print_json(&a, &ri);
-  else if (!quiet) {
-    print_summary(&a);
+  afsim_resolution_read(a.run, &ri);
+  warn_resolution(a.run, &ri);
+  if (a.json) print_json(&an, &ri);
+  else if (!a.quiet) {
+    print_summary(&an);
     print_resolution(&ri);
   }
-  afsim_analysis_free(&a);
+  afsim_analysis_free(&an);
   return CLI_OK;
 }

@@ -11,34 +11,58 @@
 #include "lsa_options.h"
 #include "commands.h"
 
-static void boundary_usage(FILE *f) {
-  fprintf(f,
-          "usage: afsim boundary [CONFIG.ini] --vary KEY [--from A --to B] [--along KEY2:start:stop:count]\n"
-          "                      [--set SECTION.KEY=VALUE]... [--nmax N | --kmax K] [--continuous NK]\n"
-          "                      [--class-rule leading|any-oscillatory] [--scan M] [--tol T]\n"
-          "                      [-o FILE.csv|FILE.h5] [--png FILE] [--json] [--quiet]\n\n"
-          "Finds where the class of the homogeneous state changes as KEY goes from A to B: the first\n"
-          "stable <-> unstable and the first oscillatory <-> stationary transition (a scan of M intervals, then\n"
-          "bisection to T in KEY). With --along, once per value of KEY2, with least-squares lines of both\n"
-          "boundaries against KEY2 (also through the origin).\n\n"
-          "  --vary KEY        Pe, R, alpha, beta, A0, I0, AS, IS, eps, L, Lx, Ly\n"
-          "  --from, --to      the range (default for Pe: 0 to 200; required for other keys)\n"
-          "  --along SPEC      KEY2:start:stop:count (count >= 2 values, start and stop included)\n"
-          "  --scan M          intervals of the bracketing scan (default 200)\n"
-          "  --tol T           absolute tolerance in KEY (default 1e-8)\n"
-          "  --nmax, --kmax, --continuous, --class-rule: the modes and class rule, as in afsim lsa\n"
-          "  -o FILE           the boundaries as CSV (.csv) or HDF5 (.h5)\n"
-          "  --png FILE        figure (.png/.svg/.pdf): the leading eigenvalue against KEY, or with --along the\n"
-          "                    boundaries against KEY2 with their fits\n"
-          "  --json            print the result as JSON on stdout (otherwise one row per boundary on stdout,\n"
-          "                    the summary on stderr; failures: {\"error\": ...})\n"
-          "  --quiet           no summary line on stderr\n\n"
-          "exit codes: 0 ok, 1 failed, 2 bad input (nothing written)\n");
-}
+static const char usage[] =
+    "usage: afsim boundary [CONFIG.ini] --vary KEY [--from A --to B] [--along KEY2:start:stop:count]\n"
+    "                      [--set SECTION.KEY=VALUE]... [--nmax N | --kmax K] [--continuous NK]\n"
+    "                      [--class-rule leading|any-oscillatory] [--scan M] [--tol T]\n"
+    "                      [-o FILE.csv|FILE.h5] [--png FILE] [--json] [--quiet]\n\n"
+    "Finds where the class of the homogeneous state changes as KEY goes from A to B: the first\n"
+    "stable <-> unstable and the first oscillatory <-> stationary transition (a scan of M intervals, then\n"
+    "bisection to T in KEY). With --along, once per value of KEY2, with least-squares lines of both\n"
+    "boundaries against KEY2 (also through the origin). --nmax, --kmax, --continuous, --class-rule: the\n"
+    "modes and class rule, as in afsim lsa.";
 
-static void json_kd(json_writer *j, const char *k, double v) { json_key(j, k); json_double(j, v); }
-static void json_ks(json_writer *j, const char *k, const char *v) { json_key(j, k); json_string(j, v); }
-static void json_kl(json_writer *j, const char *k, long long v) { json_key(j, k); json_long(j, v); }
+typedef struct boundary_args {
+  cli_config_args ca;
+  const char *output, *png, *vary, *along_spec;
+  int json, quiet, scan, have_from, have_to;
+  double from, to;
+  cli_lsa_modes modes;
+  afsim_lsa_search s;
+  const char *vary_name, *along_name;
+  afsim_lsa_axis along;
+} boundary_args;
+
+/* Table order is the order of the JSON echo: from, to, tol, scan. */
+static size_t boundary_rows(boundary_args *a, cli_opt *rows) {
+  const cli_opt head[] = {
+      {.name = "--vary", .meta = "KEY", .kind = CLI_OPT_STRING, .dest = &a->vary,
+       .help = "Pe, R, alpha, beta, A0, I0, AS, IS, eps, L, Lx, Ly"},
+      {.name = "--from", .meta = "A", .kind = CLI_OPT_DOUBLE, .dest = &a->from, .min = -CLI_BIG, .max = CLI_BIG,
+       .bad = "not a number", .seen = &a->have_from, .json = "from",
+       .help = "start of the range (default for Pe: 0 to 200; required for other keys)"},
+      {.name = "--to", .meta = "B", .kind = CLI_OPT_DOUBLE, .dest = &a->to, .min = -CLI_BIG, .max = CLI_BIG,
+       .bad = "not a number", .seen = &a->have_to, .json = "to", .help = "its end"},
+      {.name = "--along", .meta = "SPEC", .kind = CLI_OPT_STRING, .dest = &a->along_spec,
+       .help = "KEY2:start:stop:count (count >= 2 values, start and stop included)"},
+  };
+  size_t n = CLI_ROWS_COPY(rows, head);
+  n += cli_lsa_mode_rows(rows + n, &a->modes, 1, "tol");
+  const cli_opt tail[] = {
+      {.name = "--scan", .meta = "M", .kind = CLI_OPT_INT, .dest = &a->scan, .min = 1, .max = 1e18, .json = "scan",
+       .help = "intervals of the bracketing scan (default 200)"},
+      {.name = "-o", .alias = "--output", .meta = "FILE", .kind = CLI_OPT_STRING, .dest = &a->output,
+       .help = "the boundaries as CSV (.csv) or HDF5 (.h5)"},
+      {.name = "--png", .meta = "FILE", .kind = CLI_OPT_STRING, .dest = &a->png,
+       .help = "figure (.png/.svg/.pdf): the leading eigenvalue against KEY, or with --along the\n"
+               "boundaries against KEY2 with their fits"},
+      CLI_ROW_JSON(&a->json, "print the result as JSON on stdout (otherwise one row per boundary on stdout,\n"
+                             "the summary on stderr; failures: {\"error\": ...})"),
+      CLI_ROW_QUIET(&a->quiet, "no summary line on stderr"),
+      CLI_ROW_SET(&a->ca),
+  };
+  return n + CLI_ROWS_COPY(rows + n, tail);
+}
 
 /* The fields every boundary record has (the format). */
 static void json_boundary_fields(json_writer *j, const afsim_lsa_boundary *b) {
@@ -66,200 +90,169 @@ static void print_value(const char *label, double v) {
   else printf("%snone", label);
 }
 
-int cmd_boundary(int argc, char **argv) {
-  cli_config_args ca = {0};
-  const char *output = NULL, *png = NULL, *vary = NULL, *along_spec = NULL;
-  int json = 0, quiet = 0, scan = 200, have_from = 0, have_to = 0;
-  double from = 0, to = 0;
-  cli_lsa_modes opt_modes = {.tol = 1e-8};
-  cli_begin("boundary", argc, argv);
-  for (int i = 1; i < argc; i++) {
-    int lsa_rc = cli_lsa_mode_option("boundary", argc, argv, &i, &opt_modes, 1);
-    if (lsa_rc == 1) continue;
-    if (lsa_rc) return lsa_rc;
-    const char *a = argv[i];
-    int taken = cli_take_set(&ca, argc, argv, &i);
-    if (taken < 0) return cli_fail("boundary", AFSIM_ERR_INPUT, "--set needs SECTION.KEY=VALUE");
-    if (taken) continue;
-    int has_value = i + 1 < argc;
-    if (cli_is_help(a)) {
-      boundary_usage(stdout);
-      return CLI_OK;
-    } else if (!strcmp(a, "--vary") && has_value) {
-      vary = argv[++i];
-    } else if (!strcmp(a, "--from") && has_value) {
-      if (!cli_parse_double(argv[++i], &from))
-        return cli_fail("boundary", AFSIM_ERR_INPUT, "--from '%s': not a number", argv[i]);
-      have_from = 1;
-    } else if (!strcmp(a, "--to") && has_value) {
-      if (!cli_parse_double(argv[++i], &to))
-        return cli_fail("boundary", AFSIM_ERR_INPUT, "--to '%s': not a number", argv[i]);
-      have_to = 1;
-    } else if (!strcmp(a, "--along") && has_value) {
-      along_spec = argv[++i];
-    } else if (!strcmp(a, "--scan") && has_value) {
-      if (!cli_parse_int(argv[++i], &scan) || scan < 1)
-        return cli_fail("boundary", AFSIM_ERR_INPUT, "--scan '%s': must be an integer >= 1", argv[i]);
-    } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_value) {
-      output = argv[++i];
-    } else if (!strcmp(a, "--png") && has_value) {
-      png = argv[++i];
-    } else if (!strcmp(a, "--json")) {
-      json = 1;
-    } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-      quiet = 1;
-    } else if (a[0] == '-') {
-      return cli_fail("boundary", AFSIM_ERR_INPUT, "unknown or incomplete option '%s' (see afsim boundary --help)", a);
-    } else {
-      int rc = cli_take_config_path("boundary", &ca, a);
-      if (rc) return rc;
-    }
-  }
-  const int nmax = opt_modes.nmax, nk = opt_modes.nk;
-  const double kmax = opt_modes.kmax;
-  const char *rule_name = opt_modes.rule_name;
-  const double tol = opt_modes.tol;
+/* The search (KEY and its range), --along, the rule, the output names and paths. */
+static int boundary_validate(boundary_args *a, afsim_lsa_rule *rule) {
+  static const char *const cmd = "boundary";
   afsim_error err;
-  if (!vary) return cli_fail("boundary", AFSIM_ERR_INPUT, "--vary KEY is required (e.g. --vary Pe)");
-  afsim_lsa_search s = {.scan = scan, .tol = tol};
-  const char *vary_name;
-  if (afsim_lsa_param_lookup(vary, &s.param, &vary_name, &err) != AFSIM_OK) return cli_fail_err("boundary", &err);
-  if (have_from != have_to) return cli_fail("boundary", AFSIM_ERR_INPUT, "give both --from and --to");
-  if (!have_from) {
-    if (s.param != AFSIM_LSA_PE)
-      return cli_fail("boundary", AFSIM_ERR_INPUT, "--vary %s needs --from and --to (only Pe has a default range)",
-                      vary_name);
-    from = 0;
-    to = 200;
+  if (!a->vary) return cli_fail(cmd, AFSIM_ERR_INPUT, "--vary KEY is required (e.g. --vary Pe)");
+  a->s = (afsim_lsa_search){.scan = a->scan, .tol = a->modes.tol};
+  if (afsim_lsa_param_lookup(a->vary, &a->s.param, &a->vary_name, &err) != AFSIM_OK) return cli_fail_err(cmd, &err);
+  if (a->have_from != a->have_to) return cli_fail(cmd, AFSIM_ERR_INPUT, "give both --from and --to");
+  if (!a->have_from) {
+    if (a->s.param != AFSIM_LSA_PE)
+      return cli_fail(cmd, AFSIM_ERR_INPUT, "--vary %s needs --from and --to (only Pe has a default range)",
+                      a->vary_name);
+    a->from = 0;
+    a->to = 200;
   }
-  if (!(from < to)) return cli_fail("boundary", AFSIM_ERR_INPUT, "--from %g --to %g: need from < to", from, to);
-  s.from = from;
-  s.to = to;
-  afsim_lsa_axis along = {0};
-  const char *along_name = NULL;
-  if (cli_check_range_spec("boundary", "--along", along_spec, "R:0:4:41")) return CLI_BAD_INPUT;
-  if (along_spec) {
-    if (afsim_lsa_axis_parse(along_spec, &along, &err) != AFSIM_OK)
-      return cli_fail("boundary", AFSIM_ERR_INPUT, "--along %s", err.msg);
-    along_name = afsim_lsa_param_name(along.param);
-    if (along.param == s.param)
-      return cli_fail("boundary", AFSIM_ERR_INPUT, "--along %s: the same parameter as --vary", along_name);
+  if (!(a->from < a->to)) return cli_fail(cmd, AFSIM_ERR_INPUT, "--from %g --to %g: need from < to", a->from, a->to);
+  a->s.from = a->from;
+  a->s.to = a->to;
+  if (cli_check_range_spec(cmd, "--along", a->along_spec, "R:0:4:41")) return CLI_BAD_INPUT;
+  if (a->along_spec) {
+    if (afsim_lsa_axis_parse(a->along_spec, &a->along, &err) != AFSIM_OK)
+      return cli_fail(cmd, AFSIM_ERR_INPUT, "--along %s", err.msg);
+    a->along_name = afsim_lsa_param_name(a->along.param);
+    if (a->along.param == a->s.param)
+      return cli_fail(cmd, AFSIM_ERR_INPUT, "--along %s: the same parameter as --vary", a->along_name);
   }
-  afsim_lsa_rule rule = AFSIM_LSA_RULE_LEADING;
-  if (rule_name && afsim_lsa_rule_parse(rule_name, &rule, &err) != AFSIM_OK) return cli_fail_err("boundary", &err);
-  if (png) {
-    const char *dot = strrchr(png, '.');
-    if (!dot || (strcmp(dot, ".png") && strcmp(dot, ".svg") && strcmp(dot, ".pdf")))
-      return cli_fail("boundary", AFSIM_ERR_INPUT, "--png %s: the figure must end in .png, .svg or .pdf", png);
-  }
-  if (output) {
-    const char *dot = strrchr(output, '.');
-    if (!dot || (strcmp(dot, ".csv") && strcmp(dot, ".h5")))
-      return cli_fail("boundary", AFSIM_ERR_INPUT, "-o %s: the output must end in .csv or .h5", output);
-  }
-  if (cli_check_output("boundary", "-o", output) || cli_check_output("boundary", "--png", png)) return CLI_BAD_INPUT;
-  afsim_config cfg;
-  if (cli_build_config(&ca, &cfg, &err) != AFSIM_OK) return cli_fail_err("boundary", &err);
-  afsim_lsa_problem pb;
-  afsim_lsa_problem_from_config(&pb, &cfg);
-  pb.rule = rule;
-  if (afsim_lsa_problem_set_modes(&pb, nmax, kmax, nk, &err) != AFSIM_OK) return cli_fail_err("boundary", &err);
+  *rule = AFSIM_LSA_RULE_LEADING;
+  if (a->modes.rule_name && afsim_lsa_rule_parse(a->modes.rule_name, rule, &err) != AFSIM_OK)
+    return cli_fail_err(cmd, &err);
+  if (cli_check_figure(cmd, a->png) || cli_check_extension(cmd, "-o", a->output, "output", "csv h5") ||
+      cli_check_output(cmd, "-o", a->output) || cli_check_output(cmd, "--png", a->png))
+    return CLI_BAD_INPUT;
+  return CLI_OK;
+}
 
-  size_t count = along_spec ? (size_t)along.count : 1;
-  double *values = malloc(count * sizeof *values);
-  afsim_lsa_boundary *b = malloc(count * sizeof *b);
-  if (!values || !b) {
-    free(values);
-    free(b);
-    return cli_fail("boundary", AFSIM_ERR_NOMEM, "out of memory");
-  }
-  for (size_t i = 0; i < count; i++)
-    values[i] = !along_spec ? NAN
-                : (int)i == along.count - 1 ? along.stop
-                                            : along.start + (along.stop - along.start) * (double)i / (along.count - 1);
+/* The boundaries found (count of them: one per --along value) with their fits. */
+typedef struct boundary_result {
+  size_t count;
+  double *values;
+  afsim_lsa_boundary *b;
   afsim_lsa_fit fs, fo;
+  long evals;
+  double wall;
+} boundary_result;
+
+static void boundary_json(const boundary_args *a, const cli_opt *rows, size_t nrows, const afsim_lsa_problem *pb,
+                          const boundary_result *r) {
+  json_writer j;
+  json_init(&j, stdout);
+  json_begin_object(&j);
+  json_ks(&j, "vary", a->vary_name);
+  if (!a->along_spec) {
+    json_boundary_fields(&j, r->b);
+    if (a->s.param == AFSIM_LSA_PE) {
+      /* exact closed forms beside the root-finding (docs/lsa.md) */
+      afsim_lsa_analytic an;
+      afsim_lsa_analytic_eval(&pb->model, afsim_lsa_kappa(pb), &an);
+      json_kd(&j, "pe_onset_modes", afsim_lsa_pe_onset(pb, NULL, NULL, NULL));
+      json_kd(&j, "pe_c_continuous", an.pe_c);
+      json_kd(&j, "pe_eq13", an.pe_eq13);
+    }
+  } else {
+    json_ks(&j, "along", a->along_name);
+    json_key(&j, "records");
+    json_begin_array(&j);
+    for (size_t i = 0; i < r->count; i++) {
+      json_begin_object(&j);
+      json_kd(&j, a->along_name, r->values[i]);
+      json_boundary_fields(&j, &r->b[i]);
+      json_end_object(&j);
+    }
+    json_end_array(&j);
+    json_key(&j, "fits");
+    json_begin_object(&j);
+    json_fit(&j, "stable_to_unstable", &r->fs);
+    json_fit(&j, "oscillatory_to_stationary", &r->fo);
+    json_end_object(&j);
+  }
+  cli_opt_json(&j, rows, nrows); /* from, to, tol, scan */
+  json_ks(&j, "rule", afsim_lsa_rule_name(pb->rule));
+  json_kl(&j, "modes", (long long)afsim_lsa_mode_count(pb));
+  json_kl(&j, "evaluations", r->evals);
+  json_kd(&j, "wall_s", r->wall);
+  json_end_object(&j);
+  json_finish(&j);
+}
+
+static void boundary_text(const boundary_args *a, const boundary_result *r) {
+  const char *vary_name = a->vary_name, *along_name = a->along_name;
+  for (size_t i = 0; i < r->count; i++) {
+    if (a->along_spec) printf("%s = %-10.6g ", along_name, r->values[i]);
+    print_value("stable|unstable at ", r->b[i].stable_to_unstable);
+    if (isfinite(r->b[i].stable_to_unstable))
+      printf(" (first unstable: %s)", afsim_lsa_class_name(r->b[i].first_unstable_class));
+    print_value("; oscillatory|stationary at ", r->b[i].oscillatory_to_stationary);
+    printf("  [%s]\n", vary_name);
+  }
+  const afsim_lsa_fit *fs = &r->fs, *fo = &r->fo;
+  if (a->along_spec) {
+    printf("fit stable|unstable:          %s = %.6g + %.6g %s (rms %.3g); through 0: %.6g %s (rms %.3g)\n", vary_name,
+           fs->intercept, fs->slope, along_name, fs->rms, fs->slope_origin, along_name, fs->rms_origin);
+    printf("fit oscillatory|stationary:   %s = %.6g + %.6g %s (rms %.3g); through 0: %.6g %s (rms %.3g)\n",
+           vary_name, fo->intercept, fo->slope, along_name, fo->rms, fo->slope_origin, along_name, fo->rms_origin);
+  }
+  cli_summary(a->quiet, "afsim boundary: %ld classifications in %.3g s%s%s%s%s\n", r->evals, r->wall,
+              a->output ? " -> " : "", a->output ? a->output : "", a->png ? (a->output ? ", " : " -> ") : "",
+              a->png ? a->png : "");
+}
+
+/* The root-finding (once, or along KEY2 with the fits), then the file and the figure. */
+static afsim_status boundary_compute(const boundary_args *a, const afsim_lsa_problem *pb, const afsim_config *cfg,
+                                     boundary_result *r, afsim_error *err) {
+  const afsim_lsa_axis *al = &a->along;
+  for (size_t i = 0; i < r->count; i++)
+    r->values[i] = !a->along_spec            ? NAN
+                   : (int)i == al->count - 1 ? al->stop
+                                             : al->start + (al->stop - al->start) * (double)i / (al->count - 1);
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   afsim_status st;
-  if (along_spec) st = afsim_lsa_continue_boundary(&pb, &s, along.param, count, values, b, &fs, &fo, &err);
-  else st = afsim_lsa_find_boundary(&pb, &s, b, &err);
+  if (a->along_spec) st = afsim_lsa_continue_boundary(pb, &a->s, al->param, r->count, r->values, r->b, &r->fs, &r->fo, err);
+  else st = afsim_lsa_find_boundary(pb, &a->s, r->b, err);
   clock_gettime(CLOCK_MONOTONIC, &t1);
-  double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-  int along_param = along_spec ? (int)along.param : -1;
-  if (st == AFSIM_OK && output)
-    st = afsim_lsa_boundary_write(output, &cfg, &s, along_param, count, values, b, along_spec ? &fs : NULL,
-                                  along_spec ? &fo : NULL, &err);
-  if (st == AFSIM_OK && png)
-    st = afsim_lsa_boundary_plot(png, &pb, &s, along_param, count, values, b, along_spec ? &fs : NULL,
-                                 along_spec ? &fo : NULL, &err);
-  if (st != AFSIM_OK) {
-    free(values);
-    free(b);
-    return cli_fail_err("boundary", &err);
-  }
-  long evals = 0;
-  for (size_t i = 0; i < count; i++) evals += b[i].evaluations;
-  if (json) {
-    json_writer j;
-    json_init(&j, stdout);
-    json_begin_object(&j);
-    json_ks(&j, "vary", vary_name);
-    if (!along_spec) {
-      json_boundary_fields(&j, b);
-      if (s.param == AFSIM_LSA_PE) {
-        /* exact closed forms beside the root-finding (docs/lsa.md) */
-        afsim_lsa_analytic an;
-        afsim_lsa_analytic_eval(&pb.model, afsim_lsa_kappa(&pb), &an);
-        json_kd(&j, "pe_onset_modes", afsim_lsa_pe_onset(&pb, NULL, NULL, NULL));
-        json_kd(&j, "pe_c_continuous", an.pe_c);
-        json_kd(&j, "pe_eq13", an.pe_eq13);
-      }
-    } else {
-      json_ks(&j, "along", along_name);
-      json_key(&j, "records");
-      json_begin_array(&j);
-      for (size_t i = 0; i < count; i++) {
-        json_begin_object(&j);
-        json_kd(&j, along_name, values[i]);
-        json_boundary_fields(&j, &b[i]);
-        json_end_object(&j);
-      }
-      json_end_array(&j);
-      json_key(&j, "fits");
-      json_begin_object(&j);
-      json_fit(&j, "stable_to_unstable", &fs);
-      json_fit(&j, "oscillatory_to_stationary", &fo);
-      json_end_object(&j);
-    }
-    json_kd(&j, "from", s.from);
-    json_kd(&j, "to", s.to);
-    json_kd(&j, "tol", s.tol);
-    json_kl(&j, "scan", s.scan);
-    json_ks(&j, "rule", afsim_lsa_rule_name(pb.rule));
-    json_kl(&j, "modes", (long long)afsim_lsa_mode_count(&pb));
-    json_kl(&j, "evaluations", evals);
-    json_kd(&j, "wall_s", wall);
-    json_end_object(&j);
-    json_finish(&j);
-  } else {
-    for (size_t i = 0; i < count; i++) {
-      if (along_spec) printf("%s = %-10.6g ", along_name, values[i]);
-      print_value("stable|unstable at ", b[i].stable_to_unstable);
-      if (isfinite(b[i].stable_to_unstable))
-        printf(" (first unstable: %s)", afsim_lsa_class_name(b[i].first_unstable_class));
-      print_value("; oscillatory|stationary at ", b[i].oscillatory_to_stationary);
-      printf("  [%s]\n", vary_name);
-    }
-    if (along_spec) {
-      printf("fit stable|unstable:          %s = %.6g + %.6g %s (rms %.3g); through 0: %.6g %s (rms %.3g)\n", vary_name,
-             fs.intercept, fs.slope, along_name, fs.rms, fs.slope_origin, along_name, fs.rms_origin);
-      printf("fit oscillatory|stationary:   %s = %.6g + %.6g %s (rms %.3g); through 0: %.6g %s (rms %.3g)\n",
-             vary_name, fo.intercept, fo.slope, along_name, fo.rms, fo.slope_origin, along_name, fo.rms_origin);
-    }
-    cli_summary(quiet, "afsim boundary: %ld classifications in %.3g s%s%s%s%s\n", evals, wall, output ? " -> " : "",
-                output ? output : "", png ? (output ? ", " : " -> ") : "", png ? png : "");
-  }
-  free(values);
-  free(b);
-  return CLI_OK;
+  r->wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  int along_param = a->along_spec ? (int)al->param : -1;
+  const afsim_lsa_fit *fs = a->along_spec ? &r->fs : NULL, *fo = a->along_spec ? &r->fo : NULL;
+  if (st == AFSIM_OK && a->output)
+    st = afsim_lsa_boundary_write(a->output, cfg, &a->s, along_param, r->count, r->values, r->b, fs, fo, err);
+  if (st == AFSIM_OK && a->png)
+    st = afsim_lsa_boundary_plot(a->png, pb, &a->s, along_param, r->count, r->values, r->b, fs, fo, err);
+  r->evals = 0;
+  for (size_t i = 0; st == AFSIM_OK && i < r->count; i++) r->evals += r->b[i].evaluations;
+  return st;
+}
+
+int cmd_boundary(int argc, char **argv) {
+  boundary_args a = {.scan = 200, .modes = {.tol = 1e-8}};
+  cli_opt rows[24];
+  cli_spec spec = {.cmd = "boundary", .usage = usage, .opts = rows, .nopts = boundary_rows(&a, rows),
+                   .footer = "exit codes: 0 ok, 1 failed, 2 bad input (nothing written)",
+                   .unknown = "unknown or incomplete option", .positional = cli_positional_config,
+                   .positional_ctx = &a.ca};
+  int help;
+  afsim_lsa_rule rule;
+  cli_begin(spec.cmd, argc, argv);
+  int rc = cli_parse(&spec, argc, argv, &help);
+  if (rc || help || (rc = boundary_validate(&a, &rule)) != CLI_OK) return rc;
+  afsim_config cfg;
+  afsim_error err;
+  if (cli_build_config(&a.ca, &cfg, &err) != AFSIM_OK) return cli_fail_err(spec.cmd, &err);
+  afsim_lsa_problem pb;
+  afsim_lsa_problem_from_config(&pb, &cfg);
+  pb.rule = rule;
+  if (afsim_lsa_problem_set_modes(&pb, a.modes.nmax, a.modes.kmax, a.modes.nk, &err) != AFSIM_OK)
+    return cli_fail_err(spec.cmd, &err);
+  boundary_result r = {.count = a.along_spec ? (size_t)a.along.count : 1};
+  r.values = malloc(r.count * sizeof *r.values);
+  r.b = malloc(r.count * sizeof *r.b);
+  if (!r.values || !r.b) rc = cli_fail(spec.cmd, AFSIM_ERR_NOMEM, "out of memory");
+  else if (boundary_compute(&a, &pb, &cfg, &r, &err) != AFSIM_OK) rc = cli_fail_err(spec.cmd, &err);
+  else if (a.json) boundary_json(&a, rows, spec.nopts, &pb, &r);
+  else boundary_text(&a, &r);
+  free(r.values);
+  free(r.b);
+  return rc;
 }

@@ -12,33 +12,42 @@
 
 #define MAX_PANELS 64
 
-static void lsa_usage(FILE *f) {
-  fprintf(f,
-          "usage: afsim lsa [CONFIG.ini] [--set SECTION.KEY=VALUE]... [--nmax N | --kmax K] [--continuous NK]\n"
-          "                 [--class-rule leading|any-oscillatory] [--panel K=V[,K=V]...]... [--cols C]\n"
-          "                 [-o FILE.h5|FILE.csv] [--png FILE] [--json] [--quiet]\n\n"
-          "Linear stability of the homogeneous state (A0, I0), v = 0 (paper Sec. 3): both eigenvalues of the\n"
-          "Jacobian of Eq. (10) for every allowed wavenumber, the leading one, the class of the point, and the\n"
-          "paper's analytic pieces (Eqs. 11-13) with their exact continuous-k forms. domain.dim = 2 gives the\n"
-          "2D model of Sec. 5: wave vectors (n, m) of the Lx x Ly box, kappa = 1 + eps.\n\n"
-          "  --nmax N          modes n = 1..N (2D: 0 <= n, m <= N); default N/2 of the grid (domain.N, Nx, Ny)\n"
-          "  --kmax K          every mode with |k| <= K instead\n"
-          "  --continuous NK   a continuous grid k_i = i K / NK, i = 1..NK (infinite domain; K from --kmax)\n"
-          "  --class-rule R    leading (default): the class of the leading eigenvalue; any-oscillatory:\n"
-          "                    oscillatory when any growing mode is complex\n"
-          "  --panel K=V,...   one figure panel (and JSON record) per --panel, each with these keys changed\n"
-          "  --cols C          panels per row of the figure (default 3)\n"
-          "  -o FILE           the dispersion relation as CSV (.csv) or HDF5 (.h5)\n"
-          "  --png FILE        figure: Re (blue) and Im (red) of the leading eigenvalue against k (.png/.svg/.pdf)\n"
-          "  --json            print the result as JSON on stdout (otherwise as text on stdout; failures:\n"
-          "                    {\"error\": ...})\n"
-          "  --quiet           no \"wrote FILE\" lines on stderr\n\n"
-          "exit codes: 0 ok, 1 failed, 2 bad input (nothing written)\n");
-}
+static const char usage[] =
+    "usage: afsim lsa [CONFIG.ini] [--set SECTION.KEY=VALUE]... [--nmax N | --kmax K] [--continuous NK]\n"
+    "                 [--class-rule leading|any-oscillatory] [--panel K=V[,K=V]...]... [--cols C]\n"
+    "                 [-o FILE.h5|FILE.csv] [--png FILE] [--json] [--quiet]\n\n"
+    "Linear stability of the homogeneous state (A0, I0), v = 0 (paper Sec. 3): both eigenvalues of the\n"
+    "Jacobian of Eq. (10) for every allowed wavenumber, the leading one, the class of the point, and the\n"
+    "paper's analytic pieces (Eqs. 11-13) with their exact continuous-k forms. domain.dim = 2 gives the\n"
+    "2D model of Sec. 5: wave vectors (n, m) of the Lx x Ly box, kappa = 1 + eps.";
 
-static int figure_extension_ok(const char *path) {
-  const char *dot = strrchr(path, '.');
-  return dot && (!strcmp(dot, ".png") || !strcmp(dot, ".svg") || !strcmp(dot, ".pdf"));
+typedef struct lsa_args {
+  cli_config_args ca;
+  const char *output, *png;
+  const char *panel_items[MAX_PANELS];
+  cli_list panels;
+  int json, quiet, cols;
+  cli_lsa_modes modes;
+  afsim_lsa_rule rule;
+} lsa_args;
+
+static size_t lsa_rows(lsa_args *a, cli_opt *rows) {
+  size_t n = cli_lsa_mode_rows(rows, &a->modes, 0, NULL);
+  const cli_opt table[] = {
+      {.name = "--panel", .meta = "K=V,...", .kind = CLI_OPT_LIST, .dest = &a->panels,
+       .help = "one figure panel (and JSON record) per --panel, each with these keys changed"},
+      {.name = "--cols", .meta = "C", .kind = CLI_OPT_INT, .dest = &a->cols, .min = 1, .max = 1e18,
+       .help = "panels per row of the figure (default 3)"},
+      {.name = "-o", .alias = "--output", .meta = "FILE", .kind = CLI_OPT_STRING, .dest = &a->output,
+       .help = "the dispersion relation as CSV (.csv) or HDF5 (.h5)"},
+      {.name = "--png", .meta = "FILE", .kind = CLI_OPT_STRING, .dest = &a->png,
+       .help = "figure: Re (blue) and Im (red) of the leading eigenvalue against k (.png/.svg/.pdf)"},
+      CLI_ROW_JSON(&a->json, "print the result as JSON on stdout (otherwise as text on stdout; failures:\n"
+                             "{\"error\": ...})"),
+      CLI_ROW_QUIET(&a->quiet, "no \"wrote FILE\" lines on stderr"),
+      CLI_ROW_SET(&a->ca),
+  };
+  return n + CLI_ROWS_COPY(rows + n, table);
 }
 
 /* Apply "K=V,K=V" to cfg. */
@@ -52,12 +61,6 @@ static afsim_status apply_panel(afsim_config *cfg, const char *spec, afsim_error
   }
   return AFSIM_OK;
 }
-
-/* "key": value pairs */
-static void json_kd(json_writer *j, const char *k, double v) { json_key(j, k); json_double(j, v); }
-static void json_ks(json_writer *j, const char *k, const char *v) { json_key(j, k); json_string(j, v); }
-static void json_kl(json_writer *j, const char *k, long long v) { json_key(j, k); json_long(j, v); }
-static void json_kb(json_writer *j, const char *k, int v) { json_key(j, k); json_bool(j, v); }
 
 /* Figure title of a panel: "Pe=9,beta=1.2" -> "Pe = 9, #gb = 1.2" (PLplot's Greek escapes). */
 static void panel_title(const char *spec, char *out, size_t len) {
@@ -184,106 +187,63 @@ static void text_record(const afsim_lsa_problem *pb, const char *title) {
          an.k2max, an.trace_max, an.pe_trace, an.pe_det, an.pe_eq13, onset, afsim_lsa_class_name(oc));
 }
 
-int cmd_lsa(int argc, char **argv) {
-  cli_config_args ca = {0};
-  const char *output = NULL, *png = NULL;
-  const char *panels[MAX_PANELS];
-  int npanels = 0, json = 0, quiet = 0, cols = 3;
-  cli_lsa_modes opt_modes = {.tol = 1e-8};
-  cli_begin("lsa", argc, argv);
-  for (int i = 1; i < argc; i++) {
-    int lsa_rc = cli_lsa_mode_option("lsa", argc, argv, &i, &opt_modes, 0);
-    if (lsa_rc == 1) continue;
-    if (lsa_rc) return lsa_rc;
-    const char *a = argv[i];
-    int taken = cli_take_set(&ca, argc, argv, &i);
-    if (taken < 0) return cli_fail("lsa", AFSIM_ERR_INPUT, "--set needs SECTION.KEY=VALUE");
-    if (taken) continue;
-    int has_value = i + 1 < argc;
-    if (cli_is_help(a)) {
-      lsa_usage(stdout);
-      return CLI_OK;
-    } else if (!strcmp(a, "--panel") && has_value) {
-      if (npanels == MAX_PANELS) return cli_fail("lsa", AFSIM_ERR_INPUT, "more than %d panels", MAX_PANELS);
-      panels[npanels++] = argv[++i];
-    } else if (!strcmp(a, "--cols") && has_value) {
-      if (!cli_parse_int(argv[++i], &cols) || cols < 1)
-        return cli_fail("lsa", AFSIM_ERR_INPUT, "--cols '%s': must be an integer >= 1", argv[i]);
-    } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_value) {
-      output = argv[++i];
-    } else if (!strcmp(a, "--png") && has_value) {
-      png = argv[++i];
-    } else if (!strcmp(a, "--json")) {
-      json = 1;
-    } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-      quiet = 1;
-    } else if (a[0] == '-') {
-      return cli_fail("lsa", AFSIM_ERR_INPUT, "unknown or incomplete option '%s' (see afsim lsa --help)", a);
-    } else {
-      int rc = cli_take_config_path("lsa", &ca, a);
-      if (rc) return rc;
-    }
-  }
-  const int nmax = opt_modes.nmax, nk = opt_modes.nk;
-  const double kmax = opt_modes.kmax;
-  const char *rule_name = opt_modes.rule_name;
+/* The rule, the output names and paths (lsa and boundary: .csv or .h5, a figure). */
+static int lsa_validate(lsa_args *a) {
   afsim_error err;
-  afsim_lsa_rule rule = AFSIM_LSA_RULE_LEADING;
-  if (rule_name && afsim_lsa_rule_parse(rule_name, &rule, &err) != AFSIM_OK) return cli_fail_err("lsa", &err);
-  if (png && !figure_extension_ok(png))
-    return cli_fail("lsa", AFSIM_ERR_INPUT, "--png %s: the figure must end in .png, .svg or .pdf", png);
-  if (output) {
-    const char *dot = strrchr(output, '.');
-    if (!dot || (strcmp(dot, ".csv") && strcmp(dot, ".h5")))
-      return cli_fail("lsa", AFSIM_ERR_INPUT, "-o %s: the output must end in .csv or .h5", output);
-  }
-  if (cli_check_output("lsa", "-o", output) || cli_check_output("lsa", "--png", png)) return CLI_BAD_INPUT;
-  afsim_config base, cfg;
-  if (cli_load_config(&ca, &base, &err) != AFSIM_OK) return cli_fail_err("lsa", &err);
-  cfg = base;
-  if (afsim_config_finalize(&cfg, &err) != AFSIM_OK) return cli_fail_err("lsa", &err);
+  a->rule = AFSIM_LSA_RULE_LEADING;
+  if (a->modes.rule_name && afsim_lsa_rule_parse(a->modes.rule_name, &a->rule, &err) != AFSIM_OK)
+    return cli_fail_err("lsa", &err);
+  if (cli_check_figure("lsa", a->png) || cli_check_extension("lsa", "-o", a->output, "output", "csv h5") ||
+      cli_check_output("lsa", "-o", a->output) || cli_check_output("lsa", "--png", a->png))
+    return CLI_BAD_INPUT;
+  return CLI_OK;
+}
 
-  /* one problem, or one per panel (each: the loaded config, the panel's keys, finalize) */
-  int np = npanels ? npanels : 1;
-  afsim_lsa_problem pbs[MAX_PANELS];
+/* One problem, or one per panel (each: the loaded config base, the panel's keys, finalize);
+ * the panels may change model keys only. */
+static int lsa_problems(const lsa_args *a, const afsim_config *base, const afsim_config *cfg, afsim_lsa_problem *pbs) {
+  afsim_error err;
+  const int npanels = a->panels.n, np = npanels ? npanels : 1;
   for (int p = 0; p < np; p++) {
-    afsim_config c = cfg;
-    if (npanels) {
-      c = base;
-      if (apply_panel(&c, panels[p], &err) != AFSIM_OK || afsim_config_finalize(&c, &err) != AFSIM_OK)
-        return cli_fail("lsa", AFSIM_ERR_INPUT, "--panel %s: %s", panels[p], err.msg);
-    }
+    afsim_config c = npanels ? *base : *cfg;
+    const char *panel = npanels ? a->panels.items[p] : NULL;
+    if (panel && (apply_panel(&c, panel, &err) != AFSIM_OK || afsim_config_finalize(&c, &err) != AFSIM_OK))
+      return cli_fail("lsa", AFSIM_ERR_INPUT, "--panel %s: %s", panel, err.msg);
     afsim_lsa_problem_from_config(&pbs[p], &c);
-    pbs[p].rule = rule;
-    if (afsim_lsa_problem_set_modes(&pbs[p], nmax, kmax, nk, &err) != AFSIM_OK ||
+    pbs[p].rule = a->rule;
+    if (afsim_lsa_problem_set_modes(&pbs[p], a->modes.nmax, a->modes.kmax, a->modes.nk, &err) != AFSIM_OK ||
         afsim_lsa_problem_check(&pbs[p], &err) != AFSIM_OK) {
-      if (npanels) return cli_fail("lsa", AFSIM_ERR_INPUT, "--panel %s: %s", panels[p], err.msg);
+      if (panel) return cli_fail("lsa", AFSIM_ERR_INPUT, "--panel %s: %s", panel, err.msg);
       return cli_fail_err("lsa", &err);
     }
     if (p > 0 && (afsim_lsa_mode_count(&pbs[p]) != afsim_lsa_mode_count(&pbs[0]) || pbs[p].dim != pbs[0].dim ||
                   pbs[p].L != pbs[0].L || pbs[p].Lx != pbs[0].Lx || pbs[p].Ly != pbs[0].Ly))
       return cli_fail("lsa", AFSIM_ERR_INPUT, "--panel %s changes the wavenumbers; panels may change model keys only",
-                      panels[p]);
+                      panel);
   }
-  size_t nm = afsim_lsa_mode_count(&pbs[0]);
-  afsim_lsa_mode *modes = malloc(nm * sizeof *modes);
-  if (!modes) return cli_fail("lsa", AFSIM_ERR_NOMEM, "out of memory for %zu modes", nm);
+  return CLI_OK;
+}
 
+/* The file and the figure of the dispersion relation. */
+static afsim_status lsa_files(const lsa_args *a, int np, const afsim_lsa_problem *pbs, const afsim_config *cfg,
+                              afsim_error *err) {
   afsim_status st = AFSIM_OK;
-  if (output) st = afsim_lsa_dispersion_write((size_t)np, pbs, &cfg, output, &err);
+  if (a->output) st = afsim_lsa_dispersion_write((size_t)np, pbs, cfg, a->output, err);
   static char titles[MAX_PANELS][256];
   const char *title_ptrs[MAX_PANELS];
-  for (int p = 0; p < npanels; p++) {
-    panel_title(panels[p], titles[p], sizeof titles[p]);
+  for (int p = 0; p < a->panels.n; p++) {
+    panel_title(a->panels.items[p], titles[p], sizeof titles[p]);
     title_ptrs[p] = titles[p];
   }
-  if (st == AFSIM_OK && png)
-    st = afsim_lsa_dispersion_plot((size_t)np, pbs, npanels ? title_ptrs : NULL, cols, png, &err);
-  if (st != AFSIM_OK) {
-    free(modes);
-    return cli_fail_err("lsa", &err);
-  }
-  if (json) {
+  if (st == AFSIM_OK && a->png)
+    st = afsim_lsa_dispersion_plot((size_t)np, pbs, a->panels.n ? title_ptrs : NULL, a->cols, a->png, err);
+  return st;
+}
+
+/* The result on stdout (JSON or text), the "wrote" lines on stderr. */
+static void lsa_report(const lsa_args *a, int np, const afsim_lsa_problem *pbs, afsim_lsa_mode *modes, size_t nm) {
+  const int npanels = a->panels.n;
+  if (a->json) {
     json_writer j;
     json_init(&j, stdout);
     if (npanels) {
@@ -293,20 +253,45 @@ int cmd_lsa(int argc, char **argv) {
     }
     for (int p = 0; p < np; p++) {
       afsim_lsa_dispersion(&pbs[p], modes);
-      json_record(&j, &pbs[p], modes, nm, npanels ? panels[p] : NULL);
+      json_record(&j, &pbs[p], modes, nm, npanels ? a->panels.items[p] : NULL);
     }
     if (npanels) {
       json_end_array(&j);
       json_end_object(&j);
     }
     json_finish(&j);
-  } else {
-    for (int p = 0; p < np; p++) text_record(&pbs[p], npanels ? panels[p] : NULL);
+    return;
   }
-  if (!json) {
-    if (output) cli_summary(quiet, "afsim lsa: wrote %s\n", output);
-    if (png) cli_summary(quiet, "afsim lsa: wrote %s\n", png);
-  }
+  for (int p = 0; p < np; p++) text_record(&pbs[p], npanels ? a->panels.items[p] : NULL);
+  if (a->output) cli_summary(a->quiet, "afsim lsa: wrote %s\n", a->output);
+  if (a->png) cli_summary(a->quiet, "afsim lsa: wrote %s\n", a->png);
+}
+
+int cmd_lsa(int argc, char **argv) {
+  lsa_args a = {.cols = 3, .modes = {.tol = 1e-8}};
+  a.panels = (cli_list){.items = a.panel_items, .cap = MAX_PANELS, .too_many = "more than %d panels"};
+  cli_opt rows[16];
+  cli_spec spec = {.cmd = "lsa", .usage = usage, .opts = rows, .nopts = lsa_rows(&a, rows),
+                   .footer = "exit codes: 0 ok, 1 failed, 2 bad input (nothing written)",
+                   .unknown = "unknown or incomplete option", .positional = cli_positional_config,
+                   .positional_ctx = &a.ca};
+  int help;
+  cli_begin(spec.cmd, argc, argv);
+  int rc = cli_parse(&spec, argc, argv, &help);
+  if (rc || help || (rc = lsa_validate(&a)) != CLI_OK) return rc;
+  afsim_config base, cfg;
+  afsim_error err;
+  if (cli_load_config(&a.ca, &base, &err) != AFSIM_OK) return cli_fail_err(spec.cmd, &err);
+  cfg = base;
+  if (afsim_config_finalize(&cfg, &err) != AFSIM_OK) return cli_fail_err(spec.cmd, &err);
+  int np = a.panels.n ? a.panels.n : 1;
+  afsim_lsa_problem pbs[MAX_PANELS];
+  if ((rc = lsa_problems(&a, &base, &cfg, pbs)) != CLI_OK) return rc;
+  size_t nm = afsim_lsa_mode_count(&pbs[0]);
+  afsim_lsa_mode *modes = malloc(nm * sizeof *modes);
+  if (!modes) return cli_fail(spec.cmd, AFSIM_ERR_NOMEM, "out of memory for %zu modes", nm);
+  if (lsa_files(&a, np, pbs, &cfg, &err) != AFSIM_OK) rc = cli_fail_err(spec.cmd, &err);
+  else lsa_report(&a, np, pbs, modes, nm);
   free(modes);
-  return CLI_OK;
+  return rc;
 }

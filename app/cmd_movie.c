@@ -16,23 +16,35 @@
 #include "commands.h"
 #include "plot_options.h"
 
-static void movie_usage(FILE *f) {
-  fprintf(f,
-          "usage: afsim movie RUN.h5 -o FILE.mp4|FILE.gif [--fps N] [--field F] [--range LO:HI] [--cmap NAME]\n"
-          "                   [--tmin T0] [--tmax T1] [--max-frames N]\n\n"
-          "An animation of field F of a run: one frame per sample (at most --max-frames, default 1000: every\n"
-          "k-th sample beyond), each with its time stamp and a colour bar; the colour range is the same in\n"
-          "every frame (the field's range over the frames, or --range). 2D: heat map; 1D: the profile over x\n"
-          "above a colour strip of it. Encoded by ffmpeg (H.264 for .mp4, a palette GIF for .gif).\n\n"
-          "  -o FILE        .mp4 or .gif (written under a temporary name, then renamed)\n"
-          "  --fps N        frames per second (default 10)\n"
-          "  --field F      A (default), I, or a stored velocity v (2D: u, v)\n"
-          "  --range LO:HI  colour range (default: the field's over the frames)\n"
-          "  --cmap NAME    %s (default viridis)\n"
-          "  --tmin T0, --tmax T1   time window (default: the whole run)\n"
-          "  --max-frames N at most N frames\n\n"
-          "exit codes: 0 ok, 1 encoding failed (or no ffmpeg), 2 bad input (nothing is written)\n",
-          afsim_colormap_names());
+static const char usage[] =
+    "usage: afsim movie RUN.h5 -o FILE.mp4|FILE.gif [--fps N] [--field F] [--range LO:HI] [--cmap NAME]\n"
+    "                   [--tmin T0] [--tmax T1] [--max-frames N]\n\n"
+    "An animation of field F of a run: one frame per sample (at most --max-frames, default 1000: every\n"
+    "k-th sample beyond), each with its time stamp and a colour bar; the colour range is the same in\n"
+    "every frame (the field's range over the frames, or --range). 2D: heat map; 1D: the profile over x\n"
+    "above a colour strip of it. Encoded by ffmpeg (H.264 for .mp4, a palette GIF for .gif).";
+
+typedef struct movie_args {
+  afsim_movie_opts o;
+  plot_common common;
+  const char *run, *out;
+  double fps;
+} movie_args;
+
+static size_t movie_rows(movie_args *a, cli_opt *rows) {
+  const cli_opt head[] = {
+      {.name = "-o", .alias = "--output", .meta = "FILE", .kind = CLI_OPT_STRING, .dest = &a->out,
+       .help = ".mp4 or .gif (written under a temporary name, then renamed)"},
+      {.name = "--fps", .meta = "N", .kind = CLI_OPT_DOUBLE, .dest = &a->fps, .min = CLI_TINY, .max = 240,
+       .bad = "must be a number in (0, 240]", .help = "frames per second (default 10)"},
+  };
+  size_t n = CLI_ROWS_COPY(rows, head);
+  n += plot_common_rows(rows + n, &a->common);
+  const cli_opt tail[] = {
+      {.name = "--max-frames", .meta = "N", .kind = CLI_OPT_LONG, .dest = &a->o.max_frames, .min = 1, .max = 1e18,
+       .bad = "must be a whole number >= 1", .help = "at most N frames"},
+  };
+  return n + CLI_ROWS_COPY(rows + n, tail);
 }
 
 /* ffmpeg on PATH (or $AFSIM_FFMPEG) into buf; 0 if there is none. */
@@ -76,51 +88,26 @@ static int run_program(char *const argv[]) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-int cmd_movie(int argc, char **argv) {
-  afsim_movie_opts o;
-  afsim_movie_defaults(&o);
-  const char *run = NULL, *out = NULL;
-  double fps = 10;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-      movie_usage(stdout);
-      return CLI_OK;
-    }
-    int r = plot_common_option(argc, argv, &i, "movie", &o.field, &o.lo, &o.hi, &o.cmap, &o.tmin, &o.tmax);
-    if (r < 0) return CLI_BAD_INPUT;
-    if (r > 0) continue;
-    if (a[0] == '-' && i + 1 >= argc)
-      return cli_fail("movie", AFSIM_ERR_INPUT, "%s needs a value (see afsim movie --help)", a);
-    if (strcmp(a, "-o") == 0) {
-      out = argv[++i];
-    } else if (strcmp(a, "--fps") == 0) {
-      if (!cli_parse_double(argv[++i], &fps) || !(fps > 0 && fps <= 240))
-        return cli_fail("movie", AFSIM_ERR_INPUT, "--fps '%s': must be a number in (0, 240]", argv[i]);
-    } else if (strcmp(a, "--max-frames") == 0) {
-      if (!cli_parse_long(argv[++i], &o.max_frames) || o.max_frames < 1)
-        return cli_fail("movie", AFSIM_ERR_INPUT, "--max-frames '%s': must be a whole number >= 1", argv[i]);
-    } else if (a[0] == '-') {
-      return cli_fail("movie", AFSIM_ERR_INPUT, "unknown option '%s' (see afsim movie --help)", a);
-    } else if (!run) {
-      run = a;
-    } else {
-      return cli_fail("movie", AFSIM_ERR_INPUT, "one run file per call ('%s' after '%s')", a, run);
-    }
-  }
-  if (!run) return cli_fail("movie", AFSIM_ERR_INPUT, "no run file (see afsim movie --help)");
+/* The output: .mp4 or .gif, a writable place, and ffmpeg to encode it. */
+static int movie_validate(const movie_args *a, char *ffmpeg, size_t len) {
+  const char *out = a->out;
+  if (!a->run) return cli_fail("movie", AFSIM_ERR_INPUT, "no run file (see afsim movie --help)");
   if (!out) return cli_fail("movie", AFSIM_ERR_INPUT, "no output: give -o FILE.mp4 or -o FILE.gif");
   const char *dot = strrchr(out, '.');
-  int gif = dot && strcmp(dot, ".gif") == 0;
-  if (!dot || (!gif && strcmp(dot, ".mp4") != 0))
+  if (!dot || (strcmp(dot, ".gif") != 0 && strcmp(dot, ".mp4") != 0))
     return cli_fail("movie", AFSIM_ERR_INPUT, "-o %s: must end in .mp4 or .gif", out);
   if (strlen(out) > AFSIM_PATH_LEN - 64) return cli_fail("movie", AFSIM_ERR_INPUT, "-o %s: path too long", out);
   if (!cli_dir_writable(out))
     return cli_fail("movie", AFSIM_ERR_INPUT, "%s: its directory does not exist or is not writable", out);
-  char ffmpeg[AFSIM_PATH_LEN];
-  if (!find_ffmpeg(ffmpeg, sizeof ffmpeg))
+  if (!find_ffmpeg(ffmpeg, len))
     return cli_fail("movie", AFSIM_ERR_RUN, "ffmpeg not found on PATH (Debian: apt-get install ffmpeg)");
+  return CLI_OK;
+}
 
+/* The frames into a temporary directory beside the output, ffmpeg, the rename. */
+static int movie_encode(const movie_args *a, char *ffmpeg) {
+  const char *out = a->out, *dot = strrchr(out, '.');
+  int gif = strcmp(dot, ".gif") == 0;
   char dir[AFSIM_PATH_LEN], prefix[AFSIM_PATH_LEN + 8], pattern[AFSIM_PATH_LEN + 16], tmp[AFSIM_PATH_LEN + 32];
   snprintf(dir, sizeof dir, "%s.frames-XXXXXX", out);
   if (!mkdtemp(dir)) return cli_fail("movie", AFSIM_ERR_INPUT, "%s: cannot make a frame directory (%s)", dir, strerror(errno));
@@ -129,12 +116,12 @@ int cmd_movie(int argc, char **argv) {
   snprintf(tmp, sizeof tmp, "%s.tmp-%ld%s", out, (long)getpid(), dot);
   long frames = 0;
   afsim_error err;
-  if (afsim_movie_frames(run, &o, prefix, &frames, &err) != AFSIM_OK) {
+  if (afsim_movie_frames(a->run, &a->o, prefix, &frames, &err) != AFSIM_OK) {
     remove_dir(dir, frames);
     return cli_fail_err("movie", &err);
   }
   char rate[32];
-  snprintf(rate, sizeof rate, "%.6g", fps);
+  snprintf(rate, sizeof rate, "%.6g", a->fps);
   char *mp4[] = {ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-framerate", rate, "-i", pattern,
                  "-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4", tmp, NULL};
   char *gifv[] = {ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-framerate", rate, "-i", pattern,
@@ -152,4 +139,20 @@ int cmd_movie(int argc, char **argv) {
   }
   fprintf(stderr, "afsim movie: %ld frames at %s fps -> %s\n", frames, rate, out);
   return CLI_OK;
+}
+
+int cmd_movie(int argc, char **argv) {
+  movie_args a = {.fps = 10};
+  afsim_movie_defaults(&a.o);
+  PLOT_COMMON_FROM(a.common, a.o);
+  cli_opt rows[16];
+  cli_spec spec = {.cmd = "movie", .usage = usage, .opts = rows, .nopts = movie_rows(&a, rows),
+                   .footer = "exit codes: 0 ok, 1 encoding failed (or no ffmpeg), 2 bad input (nothing is written)",
+                   .positional = plot_take_run, .positional_ctx = &a.run};
+  int help, rc = cli_parse(&spec, argc, argv, &help);
+  if (rc || help) return rc;
+  PLOT_COMMON_TO(a.o, a.common);
+  char ffmpeg[AFSIM_PATH_LEN];
+  if ((rc = movie_validate(&a, ffmpeg, sizeof ffmpeg)) != CLI_OK) return rc;
+  return movie_encode(&a, ffmpeg);
 }

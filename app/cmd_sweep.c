@@ -1,7 +1,6 @@
 /* afsim sweep: many runs as one command, on threads and (under mpirun) MPI ranks. */
 #include <math.h>
 #include <mpi.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,77 +11,199 @@
 #include "cli.h"
 #include "commands.h"
 
-static volatile sig_atomic_t stop_flag = 0;
-static volatile sig_atomic_t stop_signal = 0;
+static const char usage[] =
+    "usage: afsim sweep [CONFIG.ini] [--set SECTION.KEY=VALUE]... --vary SPEC [--vary SPEC]...\n"
+    "                   [--seeds K] [--analyze LIST] [-o FILE.h5] [--csv FILE] [--points-csv FILE]\n"
+    "                   [--png-prefix P] [--plot COL[,COL]] [--keep-runs DIR] [--jobs N] [--fresh]\n"
+    "                   [--transient T0] [--delta D] [--max-rows N] [--site X] [--json] [--quiet]\n\n"
+    "Runs the product of the --vary value lists times K seeds on top of CONFIG.ini and --set, analyses\n"
+    "every run in memory, and writes one table (one row per run) with aggregates over seeds.\n\n"
+    "Resuming: every finished run is appended to the journal at once, so after Ctrl-C, a crash or kill -9\n"
+    "the same command runs only the missing runs and writes the same table. A run that fails (blow-up)\n"
+    "is recorded with its status and message, and the sweep goes on.\n"
+    "MPI: mpirun -np P afsim sweep ... distributes the runs over P ranks (rank 0 writes the files); as root,\n"
+    "Open MPI needs OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (or mpirun --allow-run-as-root).";
 
-static void on_signal(int sig) {
-  stop_signal = sig;
-  stop_flag = 1; /* running runs stop within a step; finished runs are in the journal */
+static const char footer[] =
+    "exit codes: 0 every run recorded and the table written (failed runs included), 1 runs could not be\n"
+    "            executed or files not written, 2 bad input (nothing run), 130 SIGINT, 143 SIGTERM";
+
+typedef struct sweep_args {
+  cli_config_args ca;
+  const char *vary_items[AFSIM_SWEEP_MAX_AXES + 1];
+  cli_list vary;
+  long seeds, jobs;
+  const char *analyze, *output, *csv, *points_csv, *png_prefix, *keep_runs, *plot_list;
+  char *plot_text;
+  const char *plot[AFSIM_SWEEP_MAX_COLS];
+  size_t nplot;
+  int fresh, json, quiet;
+  afsim_sweep_analysis_opts ao;
+} sweep_args;
+
+static size_t sweep_rows(sweep_args *a, cli_opt *rows) {
+  const cli_opt table[] = {
+      {.name = "--vary", .meta = "SPEC", .kind = CLI_OPT_LIST, .dest = &a->vary,
+       .help = "KEY:start:stop:count: count equally spaced values, both ends included (number\n"
+               "keys); KEY=v1,v2,...: listed values (any key); repeatable, the first --vary is\n"
+               "the slowest index"},
+      {.name = "--seeds", .meta = "K", .kind = CLI_OPT_LONG, .dest = &a->seeds, .min = 1, .max = 1e18,
+       .help = "K runs per point with init.seed = 1..K (needs init.type = random, or gauss2 in 2D)"},
+      {.name = "--analyze", .meta = "LIST", .kind = CLI_OPT_STRING, .dest = &a->analyze,
+       .help = "comma-separated: incoherence (S of Sec. 4, Gopal's S and DM), classify (class of\n"
+               "the pattern), psd (temporal and spatial spectral peaks), lyapunov (largest\n"
+               "exponent), svd (POD energies); on the window [T0, T] of A (2D: the section at\n"
+               "output.section_y)"},
+      CLI_ROW_TRANSIENT(NULL, &a->ao.transient, "start of the analysis window (default T/2; also the Lyapunov transient)"),
+      {.name = "--delta", .meta = "D", .kind = CLI_OPT_DOUBLE, .dest = &a->ao.delta, .min = 0, .max = CLI_BIG,
+       .help = "band half-width of the strength of incoherence (default 0.05)"},
+      {.name = "--max-rows", .meta = "N", .kind = CLI_OPT_LONG, .dest = &a->ao.max_rows, .min = 32, .max = 1e18,
+       .help = "kymograph rows kept per run, subsampled evenly (default 2048)"},
+      {.name = "--site", .meta = "X", .kind = CLI_OPT_DOUBLE, .dest = &a->ao.site, .min = -CLI_BIG, .max = CLI_BIG,
+       .help = "x of the site for the temporal PSD (default L/2)"},
+      {.name = "-o", .alias = "--output", .meta = "FILE.h5", .kind = CLI_OPT_STRING, .dest = &a->output,
+       .help = "results file (default sweep.h5); the journal is FILE.h5.journal"},
+      {.name = "--csv", .meta = "FILE", .kind = CLI_OPT_STRING, .dest = &a->csv, .help = "the runs table as CSV"},
+      {.name = "--points-csv", .meta = "FILE", .kind = CLI_OPT_STRING, .dest = &a->points_csv,
+       .help = "the aggregates per point as CSV"},
+      {.name = "--png-prefix", .meta = "P", .kind = CLI_OPT_STRING, .dest = &a->png_prefix,
+       .help = "figures P_S.png ... (scalar against the last varied key, one curve per value of\n"
+               "the others, error bars over seeds; a heat map for two keys with many values) and,\n"
+               "with classify and two varied keys, P_classes.png: the class symbols over the\n"
+               "linear-stability phase diagram"},
+      {.name = "--plot", .meta = "COLS", .kind = CLI_OPT_STRING, .dest = &a->plot_list,
+       .help = "the scalars drawn (default: S, lyapunov, psd_f_peak, svd_Y1 as analysed)"},
+      {.name = "--keep-runs", .meta = "DIR", .kind = CLI_OPT_STRING, .dest = &a->keep_runs,
+       .help = "keep each run's HDF5 file as DIR/run_NNNNNN.h5"},
+      CLI_ROW_JOBS(&a->jobs, "runs in parallel per process, each single-threaded (default: all cores; 1 per\n"
+                             "rank under mpirun)"),
+      {.name = "--fresh", .kind = CLI_OPT_FLAG, .dest = &a->fresh,
+       .help = "discard the journal of an earlier start and run everything again"},
+      CLI_ROW_JSON(&a->json, "print a JSON summary on stdout at the end (failures: {\"error\": ...})"),
+      CLI_ROW_QUIET(&a->quiet, "no progress bar and no summary line"),
+      CLI_ROW_SET(&a->ca),
+  };
+  return CLI_ROWS_COPY(rows, table);
 }
 
-static void sweep_usage(FILE *f) {
-  fprintf(f,
-          "usage: afsim sweep [CONFIG.ini] [--set SECTION.KEY=VALUE]... --vary SPEC [--vary SPEC]...\n"
-          "                   [--seeds K] [--analyze LIST] [-o FILE.h5] [--csv FILE] [--points-csv FILE]\n"
-          "                   [--png-prefix P] [--plot COL[,COL]] [--keep-runs DIR] [--jobs N] [--fresh]\n"
-          "                   [--transient T0] [--delta D] [--max-rows N] [--site X] [--json] [--quiet]\n\n"
-          "Runs the product of the --vary value lists times K seeds on top of CONFIG.ini and --set, analyses\n"
-          "every run in memory, and writes one table (one row per run) with aggregates over seeds.\n\n"
-          "  --vary KEY:start:stop:count   count equally spaced values, both ends included (number keys)\n"
-          "  --vary KEY=v1,v2,...          listed values (any key); the first --vary is the slowest index\n"
-          "  --seeds K          K runs per point with init.seed = 1..K (needs init.type = random, or gauss2 in 2D)\n"
-          "  --analyze LIST     comma-separated: incoherence (S of Sec. 4, Gopal's S and DM), classify (class of\n"
-          "                     the pattern), psd (temporal and spatial spectral peaks), lyapunov (largest\n"
-          "                     exponent), svd (POD energies); on the window [T0, T] of A (2D: the section at\n"
-          "                     output.section_y)\n"
-          "  --transient T0     start of the analysis window (default T/2; also the Lyapunov transient)\n"
-          "  --delta D          band half-width of the strength of incoherence (default 0.05)\n"
-          "  --max-rows N       kymograph rows kept per run, subsampled evenly (default 2048)\n"
-          "  --site X           x of the site for the temporal PSD (default L/2)\n"
-          "  -o FILE.h5         results file (default sweep.h5); the journal is FILE.h5.journal\n"
-          "  --csv FILE         the runs table as CSV;  --points-csv FILE: the aggregates per point as CSV\n"
-          "  --png-prefix P     figures P_S.png ... (scalar against the last varied key, one curve per value of\n"
-          "                     the others, error bars over seeds; a heat map for two keys with many values) and,\n"
-          "                     with classify and two varied keys, P_classes.png: the class symbols over the\n"
-          "                     linear-stability phase diagram\n"
-          "  --plot COLS        the scalars drawn (default: S, lyapunov, psd_f_peak, svd_Y1 as analysed)\n"
-          "  --keep-runs DIR    keep each run's HDF5 file as DIR/run_NNNNNN.h5\n"
-          "  --jobs N           runs in parallel per process, each single-threaded (default: all cores; 1 per\n"
-          "                     rank under mpirun; alias --threads)\n"
-          "  --fresh            discard the journal of an earlier start and run everything again\n"
-          "  --json             print a JSON summary on stdout at the end (failures: {\"error\": ...})\n"
-          "  --quiet            no progress bar and no summary line\n\n"
-          "Resuming: every finished run is appended to the journal at once, so after Ctrl-C, a crash or kill -9\n"
-          "the same command runs only the missing runs and writes the same table. A run that fails (blow-up)\n"
-          "is recorded with its status and message, and the sweep goes on.\n"
-          "MPI: mpirun -np P afsim sweep ... distributes the runs over P ranks (rank 0 writes the files); as root,\n"
-          "Open MPI needs OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (or mpirun --allow-run-as-root).\n\n"
-          "exit codes: 0 every run recorded and the table written (failed runs included), 1 runs could not be\n"
-          "            executed or files not written, 2 bad input (nothing run), 130 SIGINT, 143 SIGTERM\n");
+/* Everything checked before any run: the ranges, --plot, every output path. */
+static int sweep_validate(sweep_args *a) {
+  static const char *const cmd = "sweep";
+  for (int v = 0; v < a->vary.n; v++)
+    if (cli_check_range_spec(cmd, "--vary", a->vary.items[v], "Pe:10:30:21")) return CLI_BAD_INPUT;
+  if (a->plot_list) { /* a comma list of columns */
+    if (!(a->plot_text = strdup(a->plot_list))) return cli_fail(cmd, AFSIM_ERR_NOMEM, "out of memory");
+    for (char *tok = strtok(a->plot_text, ","); tok && a->nplot < AFSIM_SWEEP_MAX_COLS; tok = strtok(NULL, ","))
+      a->plot[a->nplot++] = tok;
+    if (a->nplot == 0) return cli_fail(cmd, AFSIM_ERR_INPUT, "--plot: empty list of columns");
+  }
+  if (a->png_prefix && !a->png_prefix[0]) return cli_fail(cmd, AFSIM_ERR_INPUT, "--png-prefix: empty prefix");
+  /* pre-flight (afsim/preflight.h): every output path, before any run */
+  const char *paths[] = {a->output, a->csv, a->points_csv}, *what[] = {"-o", "--csv", "--points-csv"};
+  afsim_error perr;
+  for (int k = 0; k < 3; k++)
+    if ((k == 0 || paths[k]) && afsim_preflight_path(paths[k], what[k], &perr) != AFSIM_OK)
+      return cli_fail_err(cmd, &perr);
+  if (cli_check_prefix(cmd, "--png-prefix", a->png_prefix)) return CLI_BAD_INPUT;
+  if (a->nplot && !a->png_prefix)
+    return cli_fail(cmd, AFSIM_ERR_INPUT, "--plot chooses what --png-prefix draws: give --png-prefix too");
+  return CLI_OK;
 }
 
-typedef struct progress_state {
-  int enabled, drawn;
-} progress_state;
+static void sweep_json(afsim_status st, const afsim_sweep_summary *sum, long seeds, const char *output) {
+  json_writer j;
+  json_init(&j, stdout);
+  json_begin_object(&j);
+  json_ks(&j, "status", st == AFSIM_OK ? "complete" : st == AFSIM_INTERRUPTED ? "interrupted" : "failed");
+  json_kl(&j, "runs_total", (long long)sum->runs_total);
+  json_kl(&j, "points", (long long)sum->points);
+  json_kl(&j, "seeds", seeds);
+  json_kl(&j, "runs_in_journal", (long long)sum->runs_in_journal);
+  json_kl(&j, "runs_executed", (long long)sum->runs_executed);
+  json_kl(&j, "runs_complete", (long long)sum->runs_complete);
+  json_kl(&j, "runs_failed", (long long)sum->runs_failed);
+  json_kl(&j, "jobs", sum->jobs);
+  json_kl(&j, "ranks", sum->ranks);
+  json_kd(&j, "wall_s", sum->wall_s);
+  json_kd(&j, "runs_per_s", sum->wall_s > 0 ? (double)sum->runs_executed / sum->wall_s : NAN);
+  json_kd(&j, "run_wall_s_mean", sum->runs_executed ? sum->run_wall_s / (double)sum->runs_executed : NAN);
+  json_kd(&j, "run_cpu_s_mean", sum->runs_executed ? sum->run_cpu_s / (double)sum->runs_executed : NAN);
+  json_kd(&j, "run_cpu_s_total", sum->run_cpu_s);
+  json_ks_or_null(&j, "output", sum->written ? output : NULL);
+  json_ks(&j, "journal", sum->journal);
+  json_kl(&j, "figures", sum->figures);
+  json_end_object(&j);
+  json_finish(&j);
+  cli_json_done(); /* the summary carries the status */
+}
 
 static void progress(void *ctx, const afsim_sweep_progress *p) {
-  progress_state *s = ctx;
+  cli_progress *s = ctx;
   if (!s->enabled) return;
-  double frac = p->total ? (double)p->done / (double)p->total : 1;
-  char bar[31];
-  cli_progress_bar(bar, frac);
-  char eta[32] = "  -  ";
-  if (isfinite(p->eta_s)) snprintf(eta, sizeof eta, "%.0f s", p->eta_s);
+  char bar[31], eta[32];
+  cli_progress_bar(bar, p->total ? (double)p->done / (double)p->total : 1);
+  cli_eta_text(eta, p->eta_s);
   fprintf(stderr, "\r  runs %zu/%zu (%zu failed) [%s] %.3g runs/s  ETA %s   ", p->done, p->total, p->failed, bar,
           p->elapsed_s > 0 ? (double)p->executed / p->elapsed_s : 0.0, eta);
   s->drawn = 1;
 }
 
-/* Split a comma list in place. */
-static size_t split_list(char *s, const char **items, size_t max) {
-  size_t n = 0;
-  for (char *tok = strtok(s, ","); tok && n < max; tok = strtok(NULL, ",")) items[n++] = tok;
-  return n;
+/* The command line, stored in the results file (NULL if out of memory). */
+static char *command_line(int argc, char **argv) {
+  size_t len = 16;
+  for (int i = 0; i < argc; i++) len += strlen(argv[i]) + 1;
+  char *command = malloc(len);
+  if (command) {
+    snprintf(command, len, "afsim");
+    for (int i = 0; i < argc; i++) strcat(strcat(command, " "), argv[i]);
+  }
+  return command;
+}
+
+/* The runs (every rank), the files and the report (rank 0). */
+static int sweep_execute(const sweep_args *a, afsim_sweep_plan *plan, int use_mpi, int rank, int argc, char **argv) {
+  cli_catch_signals();
+  cli_progress ps = {.enabled = rank == 0 && !a->quiet && isatty(STDERR_FILENO)};
+  char *command = command_line(argc, argv);
+  afsim_sweep_opts so = {.output = a->output, .csv = a->csv, .points_csv = a->points_csv, .png_prefix = a->png_prefix,
+                         .plot = a->nplot ? a->plot : NULL, .nplot = a->nplot, .keep_runs = a->keep_runs,
+                         .jobs = (int)a->jobs, .mpi = use_mpi, .fresh = a->fresh, .command = command,
+                         .stop = &cli_stop, .progress = progress, .ctx = &ps};
+  afsim_sweep_summary sum;
+  afsim_error err;
+  afsim_status st = afsim_sweep_execute(plan, &so, &sum, &err);
+  free(command);
+  cli_progress_end(&ps);
+  if (rank == 0 && a->json && st != AFSIM_ERR_INPUT) sweep_json(st, &sum, plan->seeds, a->output);
+  if (st == AFSIM_INTERRUPTED) {
+    if (rank == 0) fprintf(stderr, "afsim sweep: %s; run the same command again to continue\n", err.msg);
+    return cli_interrupted_code();
+  }
+  if (st != AFSIM_OK) return cli_fail_err("sweep", &err);
+  if (rank == 0 && !a->quiet && !a->json)
+    fprintf(stderr, "afsim sweep: %zu runs (%zu from the journal, %zu executed, %zu failed) in %.3g s -> %s\n",
+            sum.runs_total, sum.runs_in_journal, sum.runs_executed, sum.runs_failed, sum.wall_s, a->output);
+  return CLI_OK;
+}
+
+/* Parse, check, plan and run (between MPI_Init and MPI_Finalize). */
+static int sweep_main(sweep_args *a, int use_mpi, int rank, int argc, char **argv) {
+  cli_opt rows[24];
+  cli_spec spec = {.cmd = "sweep", .usage = usage, .footer = footer, .opts = rows, .nopts = sweep_rows(a, rows),
+                   .unknown = "unknown or incomplete option", .positional = cli_positional_config,
+                   .positional_ctx = &a->ca};
+  int help, rc = cli_parse(&spec, argc, argv, &help);
+  if (rc || help || (rc = sweep_validate(a)) != CLI_OK) return rc;
+  afsim_config base;
+  afsim_error err;
+  if (cli_load_config(&a->ca, &base, &err) != AFSIM_OK) return cli_fail_err(spec.cmd, &err);
+  afsim_sweep_spec sp = {.base = &base, .vary = a->vary.items, .nvary = (size_t)a->vary.n, .seeds = a->seeds,
+                         .analyze = a->analyze, .aopts = &a->ao, .sets = a->ca.sets, .nsets = (size_t)a->ca.nsets};
+  afsim_sweep_plan *plan = NULL;
+  if (afsim_sweep_plan_create(&plan, &sp, &err) != AFSIM_OK) return cli_fail_err(spec.cmd, &err);
+  rc = sweep_execute(a, plan, use_mpi, rank, argc, argv);
+  afsim_sweep_plan_free(plan);
+  return rc;
 }
 
 int cmd_sweep(int argc, char **argv) {
@@ -94,213 +215,22 @@ int cmd_sweep(int argc, char **argv) {
     int provided;
     MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    if (rank != 0) {
-      /* one report, from rank 0: the others would repeat it */
+    if (rank != 0) { /* one report, from rank 0: the others would repeat it */
       if (!freopen("/dev/null", "w", stderr)) fclose(stderr);
       if (!freopen("/dev/null", "w", stdout)) fclose(stdout);
     }
   }
-  int rc = CLI_OK;
-#define FAIL(...)                                           \
-  do {                                                      \
-    rc = cli_fail("sweep", AFSIM_ERR_INPUT, __VA_ARGS__);   \
-    goto done;                                              \
-  } while (0)
-
-  cli_config_args ca = {0};
-  const char *vary[AFSIM_SWEEP_MAX_AXES + 1];
-  size_t nvary = 0;
-  long seeds = 0;
-  const char *analyze = NULL, *output = "sweep.h5", *csv = NULL, *points_csv = NULL, *png_prefix = NULL;
-  const char *keep_runs = NULL;
-  char *plot_text = NULL;
-  const char *plot[AFSIM_SWEEP_MAX_COLS];
-  size_t nplot = 0;
-  long jobs = 0;
-  int fresh = 0, json = 0, quiet = 0;
-  afsim_sweep_analysis_opts ao;
-  afsim_sweep_analysis_defaults(&ao);
-  afsim_sweep_plan *plan = NULL;
-
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    int taken = cli_take_set(&ca, argc, argv, &i);
-    if (taken < 0) FAIL("--set needs SECTION.KEY=VALUE");
-    if (taken) continue;
-    if ((taken = cli_take_jobs("sweep", argc, argv, &i, &jobs)) != 0) {
-      if (taken == 1) continue;
-      rc = taken;
-      goto done;
-    }
-    if ((taken = cli_take_transient("sweep", argc, argv, &i, NULL, &ao.transient)) != 0) {
-      if (taken == 1) continue;
-      rc = taken;
-      goto done;
-    }
-    int has_value = i + 1 < argc;
-    if (cli_is_help(a)) {
-      if (rank == 0) sweep_usage(stdout);
-      goto done;
-    } else if (strcmp(a, "--vary") == 0 && has_value) {
-      if (nvary >= AFSIM_SWEEP_MAX_AXES) FAIL("--vary: at most %d keys can be varied", AFSIM_SWEEP_MAX_AXES);
-      vary[nvary++] = argv[++i];
-    } else if (strcmp(a, "--seeds") == 0 && has_value) {
-      if (!cli_parse_long(argv[++i], &seeds) || seeds < 1) FAIL("--seeds '%s': must be an integer >= 1", argv[i]);
-    } else if (strcmp(a, "--analyze") == 0 && has_value) {
-      analyze = argv[++i];
-    } else if ((strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) && has_value) {
-      output = argv[++i];
-    } else if (strcmp(a, "--csv") == 0 && has_value) {
-      csv = argv[++i];
-    } else if (strcmp(a, "--points-csv") == 0 && has_value) {
-      points_csv = argv[++i];
-    } else if (strcmp(a, "--png-prefix") == 0 && has_value) {
-      png_prefix = argv[++i];
-    } else if (strcmp(a, "--plot") == 0 && has_value) {
-      free(plot_text);
-      plot_text = strdup(argv[++i]);
-      if (!plot_text) FAIL("out of memory");
-      nplot = split_list(plot_text, plot, AFSIM_SWEEP_MAX_COLS);
-      if (nplot == 0) FAIL("--plot: empty list of columns");
-    } else if (strcmp(a, "--keep-runs") == 0 && has_value) {
-      keep_runs = argv[++i];
-    } else if (strcmp(a, "--delta") == 0 && has_value) {
-      if (!cli_parse_double(argv[++i], &ao.delta) || ao.delta < 0) FAIL("--delta '%s': must be a number >= 0", argv[i]);
-    } else if (strcmp(a, "--max-rows") == 0 && has_value) {
-      if (!cli_parse_long(argv[++i], &ao.max_rows) || ao.max_rows < 32) FAIL("--max-rows '%s': must be an integer >= 32", argv[i]);
-    } else if (strcmp(a, "--site") == 0 && has_value) {
-      if (!cli_parse_double(argv[++i], &ao.site)) FAIL("--site '%s': must be a number", argv[i]);
-    } else if (strcmp(a, "--fresh") == 0) {
-      fresh = 1;
-    } else if (strcmp(a, "--json") == 0) {
-      json = 1;
-    } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
-      quiet = 1;
-    } else if (a[0] == '-') {
-      FAIL("unknown or incomplete option '%s' (see afsim sweep --help)", a);
-    } else if ((rc = cli_take_config_path("sweep", &ca, a)) != 0) {
-      goto done;
-    }
+  sweep_args *a = calloc(1, sizeof *a);
+  int rc = a ? CLI_OK : cli_fail("sweep", AFSIM_ERR_NOMEM, "out of memory");
+  if (a) {
+    a->output = "sweep.h5";
+    a->vary = (cli_list){.items = a->vary_items, .cap = AFSIM_SWEEP_MAX_AXES,
+                         .too_many = "--vary: at most %d keys can be varied"};
+    afsim_sweep_analysis_defaults(&a->ao);
+    rc = sweep_main(a, use_mpi, rank, argc, argv);
+    free(a->plot_text);
+    free(a);
   }
-  for (size_t v = 0; v < nvary; v++)
-    if ((rc = cli_check_range_spec("sweep", "--vary", vary[v], "Pe:10:30:21")) != 0) goto done;
-  if (png_prefix && !png_prefix[0]) FAIL("--png-prefix: empty prefix");
-  { /* pre-flight (afsim/preflight.h): every output path, before any run */
-    const char *paths[] = {output, csv, points_csv}, *what[] = {"-o", "--csv", "--points-csv"};
-    afsim_error perr;
-    for (int k = 0; k < 3; k++)
-      if ((k == 0 || paths[k]) && afsim_preflight_path(paths[k], what[k], &perr) != AFSIM_OK) {
-        rc = cli_fail_err("sweep", &perr);
-        goto done;
-      }
-    if (cli_check_prefix("sweep", "--png-prefix", png_prefix)) {
-      rc = CLI_BAD_INPUT;
-      goto done;
-    }
-  }
-  if (nplot && !png_prefix) FAIL("--plot chooses what --png-prefix draws: give --png-prefix too");
-
-  afsim_config base;
-  afsim_error err;
-  afsim_status st;
-  if ((st = cli_load_config(&ca, &base, &err)) != AFSIM_OK) {
-    rc = cli_fail_err("sweep", &err);
-    goto done;
-  }
-  afsim_sweep_spec spec = {.base = &base, .vary = vary, .nvary = nvary, .seeds = seeds, .analyze = analyze,
-                           .aopts = &ao, .sets = ca.sets, .nsets = (size_t)ca.nsets};
-  if ((st = afsim_sweep_plan_create(&plan, &spec, &err)) != AFSIM_OK) {
-    rc = cli_fail_err("sweep", &err);
-    goto done;
-  }
-
-  /* the command line, stored in the results file */
-  size_t cmd_len = 16;
-  for (int i = 0; i < argc; i++) cmd_len += strlen(argv[i]) + 1;
-  char *command = malloc(cmd_len);
-  if (command) {
-    snprintf(command, cmd_len, "afsim");
-    for (int i = 0; i < argc; i++) strcat(strcat(command, " "), argv[i]);
-  }
-
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-
-  progress_state ps = {.enabled = rank == 0 && !quiet && isatty(STDERR_FILENO)};
-  afsim_sweep_opts so = {.output = output, .csv = csv, .points_csv = points_csv, .png_prefix = png_prefix,
-                         .plot = nplot ? plot : NULL, .nplot = nplot, .keep_runs = keep_runs, .jobs = (int)jobs,
-                         .mpi = use_mpi, .fresh = fresh, .command = command, .stop = &stop_flag,
-                         .progress = progress, .ctx = &ps};
-  afsim_sweep_summary sum;
-  st = afsim_sweep_execute(plan, &so, &sum, &err);
-  free(command);
-  if (ps.drawn) fputc('\n', stderr);
-  if (rank == 0 && json && st != AFSIM_ERR_INPUT) {
-    json_writer j;
-    json_init(&j, stdout);
-    json_begin_object(&j);
-    json_key(&j, "status");
-    json_string(&j, st == AFSIM_OK ? "complete" : st == AFSIM_INTERRUPTED ? "interrupted" : "failed");
-    json_key(&j, "runs_total");
-    json_long(&j, (long long)sum.runs_total);
-    json_key(&j, "points");
-    json_long(&j, (long long)sum.points);
-    json_key(&j, "seeds");
-    json_long(&j, plan->seeds);
-    json_key(&j, "runs_in_journal");
-    json_long(&j, (long long)sum.runs_in_journal);
-    json_key(&j, "runs_executed");
-    json_long(&j, (long long)sum.runs_executed);
-    json_key(&j, "runs_complete");
-    json_long(&j, (long long)sum.runs_complete);
-    json_key(&j, "runs_failed");
-    json_long(&j, (long long)sum.runs_failed);
-    json_key(&j, "jobs");
-    json_long(&j, sum.jobs);
-    json_key(&j, "ranks");
-    json_long(&j, sum.ranks);
-    json_key(&j, "wall_s");
-    json_double(&j, sum.wall_s);
-    json_key(&j, "runs_per_s");
-    json_double(&j, sum.wall_s > 0 ? (double)sum.runs_executed / sum.wall_s : NAN);
-    json_key(&j, "run_wall_s_mean");
-    json_double(&j, sum.runs_executed ? sum.run_wall_s / (double)sum.runs_executed : NAN);
-    json_key(&j, "run_cpu_s_mean");
-    json_double(&j, sum.runs_executed ? sum.run_cpu_s / (double)sum.runs_executed : NAN);
-    json_key(&j, "run_cpu_s_total");
-    json_double(&j, sum.run_cpu_s);
-    json_key(&j, "output");
-    if (sum.written) json_string(&j, output);
-    else json_null(&j);
-    json_key(&j, "journal");
-    json_string(&j, sum.journal);
-    json_key(&j, "figures");
-    json_long(&j, sum.figures);
-    json_end_object(&j);
-    json_finish(&j);
-    cli_json_done(); /* the summary carries the status */
-  }
-  if (st == AFSIM_INTERRUPTED) {
-    if (rank == 0)
-      fprintf(stderr, "afsim sweep: %s; run the same command again to continue\n", err.msg);
-    rc = stop_signal == SIGTERM ? 143 : 130;
-    goto done;
-  }
-  if (st != AFSIM_OK) {
-    rc = cli_fail_err("sweep", &err);
-    goto done;
-  }
-  if (rank == 0 && !quiet && !json)
-    fprintf(stderr, "afsim sweep: %zu runs (%zu from the journal, %zu executed, %zu failed) in %.3g s -> %s\n",
-            sum.runs_total, sum.runs_in_journal, sum.runs_executed, sum.runs_failed, sum.wall_s, output);
-done:
-#undef FAIL
-  afsim_sweep_plan_free(plan);
-  free(plot_text);
   if (use_mpi) MPI_Finalize();
   return rc;
 }

@@ -3,6 +3,8 @@
 #ifndef AFSIM_APP_LSA_OPTIONS_H
 #define AFSIM_APP_LSA_OPTIONS_H
 
+#include "cli.h"
+
 typedef struct cli_lsa_modes {
   int nmax;              /* --nmax N (0: every mode of the grid) */
   double kmax;           /* --kmax K (0: none) */
@@ -11,9 +13,10 @@ typedef struct cli_lsa_modes {
   double tol;            /* --tol (boundary, phase) */
 } cli_lsa_modes;
 
-/* If argv[*i] is --nmax, --kmax, --continuous, --class-rule, or (with_tol) --tol and its
- * value follows, take it (advancing *i) and return 1; return 2 after printing the error of
- * a bad value (the exit code); 0 if argv[*i] is none of these. */
-int cli_lsa_mode_option(const char *cmd, int argc, char **argv, int *i, cli_lsa_modes *m, int with_tol);
+#define CLI_LSA_MODE_ROWS 5
+
+/* The rows of --nmax, --kmax, --continuous, --class-rule and (with_tol) --tol, echoed in
+ * JSON as tol_json when not NULL, into rows (CLI_LSA_MODE_ROWS at most); their count. */
+size_t cli_lsa_mode_rows(cli_opt *rows, cli_lsa_modes *m, int with_tol, const char *tol_json);
 
 #endif
