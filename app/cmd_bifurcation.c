@@ -25,10 +25,9 @@ typedef struct bif_args {
   afsim_bifurcation_opts o;
   const char *vary, *output, *png;
   int json, quiet;
-  long jobs;
-  char key[96]; /* of --vary */
+  long jobs, count;
   double v0, v1;
-  long count;
+  char key[96]; /* of --vary */
 } bif_args;
 
 static size_t bif_rows(bif_args *a, cli_opt *rows) {
@@ -84,8 +83,8 @@ static int bif_validate(bif_args *a) {
   return CLI_OK;
 }
 
+/* The fields of one point (in the object the caller opened). */
 static void json_point(json_writer *j, const afsim_bifurcation_point *p) {
-  json_begin_object(j);
   json_kd(j, "value", p->value);
   json_kd(j, "amplitude", p->amplitude);
   json_kd(j, "decay", p->decay);
@@ -100,7 +99,6 @@ static void json_point(json_writer *j, const afsim_bifurcation_point *p) {
   json_ks(j, "regime", p->regime);
   json_kl(j, "extrema", (long long)p->nextrema);
   json_ks(j, "status", p->status);
-  json_end_object(j);
 }
 
 static void bif_json(const afsim_bifurcation_result *r, const char *key, size_t failed) {
@@ -129,7 +127,11 @@ static void bif_json(const afsim_bifurcation_result *r, const char *key, size_t 
   json_kl(&j, "failed_runs", (long long)failed);
   json_key(&j, "points");
   json_begin_array(&j);
-  for (size_t i = 0; i < r->npoints; i++) json_point(&j, &r->points[i]);
+  for (size_t i = 0; i < r->npoints; i++) {
+    json_begin_object(&j);
+    json_point(&j, &r->points[i]);
+    json_end_object(&j);
+  }
   json_end_array(&j);
   json_end_object(&j);
   json_finish(&j);

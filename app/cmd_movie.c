@@ -25,10 +25,10 @@ static const char usage[] =
     "above a colour strip of it. Encoded by ffmpeg (H.264 for .mp4, a palette GIF for .gif).";
 
 typedef struct movie_args {
-  afsim_movie_opts o;
-  plot_common common;
   const char *run, *out;
   double fps;
+  afsim_movie_opts o;
+  plot_common common;
 } movie_args;
 
 static size_t movie_rows(movie_args *a, cli_opt *rows) {

@@ -50,10 +50,9 @@ static size_t sweep_rows(sweep_args *a, cli_opt *rows) {
       {.name = "--seeds", .meta = "K", .kind = CLI_OPT_LONG, .dest = &a->seeds, .min = 1, .max = 1e18,
        .help = "K runs per point with init.seed = 1..K (needs init.type = random, or gauss2 in 2D)"},
       {.name = "--analyze", .meta = "LIST", .kind = CLI_OPT_STRING, .dest = &a->analyze,
-       .help = "comma-separated: incoherence (S of Sec. 4, Gopal's S and DM), classify (class of\n"
-               "the pattern), psd (temporal and spatial spectral peaks), lyapunov (largest\n"
-               "exponent), svd (POD energies); on the window [T0, T] of A (2D: the section at\n"
-               "output.section_y)"},
+       .help = "comma-separated: incoherence (S of Sec. 4, Gopal's S and DM), classify (class of the\n"
+               "pattern), psd (temporal and spatial spectral peaks), lyapunov (largest exponent), svd\n"
+               "(POD energies); on the window [T0, T] of A (2D: the section at output.section_y)"},
       CLI_ROW_TRANSIENT(NULL, &a->ao.transient, "start of the analysis window (default T/2; also the Lyapunov transient)"),
       {.name = "--delta", .meta = "D", .kind = CLI_OPT_DOUBLE, .dest = &a->ao.delta, .min = 0, .max = CLI_BIG,
        .help = "band half-width of the strength of incoherence (default 0.05)"},
