@@ -183,13 +183,6 @@ int cli_parse_long(const char *text, long *v) {
   return end != text && *end == '\0' && errno == 0;
 }
 
-int cli_parse_int(const char *text, int *v) {
-  long x;
-  if (!cli_parse_long(text, &x) || x < INT_MIN || x > INT_MAX) return 0;
-  *v = (int)x;
-  return 1;
-}
-
 int cli_dir_writable(const char *path) { return afsim_dir_writable(path); }
 
 /* ---- JSON ---- */

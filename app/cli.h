@@ -61,9 +61,8 @@ afsim_status cli_build_config(const cli_config_args *a, afsim_config *cfg, afsim
 afsim_status cli_load_config(const cli_config_args *a, afsim_config *cfg, afsim_error *err);
 
 /* Strict number parsing for option values: the whole text must be a finite number /
- * an integer in range. Return 1 on success. */
+ * an integer (long). Return 1 on success. */
 int cli_parse_double(const char *text, double *v);
-int cli_parse_int(const char *text, int *v);
 int cli_parse_long(const char *text, long *v);
 
 /* The directory part of a path or file prefix ("." if it has none) exists and is writable:

@@ -30,6 +30,8 @@ static int opt_name(const cli_opt *o, int n, char *buf, size_t len) {
   return 0;
 }
 
+static int takes_value(const cli_opt *o) { return o->kind != CLI_OPT_FLAG && o->kind != CLI_OPT_BIT; }
+
 /* arg is a name of o ("--jobs") or "--name=value" (then *inline_value points at the value). */
 static int opt_matches(const cli_opt *o, const char *arg, const char **inline_value) {
   char name[64];
@@ -37,19 +39,12 @@ static int opt_matches(const cli_opt *o, const char *arg, const char **inline_va
   for (int q = 0; opt_name(o, q, name, sizeof name); q++) {
     size_t n = strlen(name);
     if (strcmp(arg, name) == 0) return 1;
-    if (o->kind != CLI_OPT_FLAG && name[1] == '-' && strncmp(arg, name, n) == 0 && arg[n] == '=') {
+    if (takes_value(o) && name[1] == '-' && strncmp(arg, name, n) == 0 && arg[n] == '=') {
       *inline_value = arg + n + 1;
       return 1;
     }
   }
   return 0;
-}
-
-const cli_opt *cli_opt_find(const cli_opt *opts, size_t nopts, const char *name) {
-  const char *v;
-  for (size_t k = 0; k < nopts; k++)
-    if (opt_matches(&opts[k], name, &v) && !v) return &opts[k];
-  return NULL;
 }
 
 /* Edit distance of two option names without their dashes, case-insensitive (at most 31
@@ -144,6 +139,7 @@ static int opt_take(const char *cmd, const cli_opt *o, const char *given, const 
   if (o->seen) *o->seen = 1;
   switch (o->kind) {
     case CLI_OPT_FLAG: *(int *)o->dest = 1; return 0;
+    case CLI_OPT_BIT: *(unsigned *)o->dest |= o->bit; return 0;
     case CLI_OPT_STRING: *(const char **)o->dest = v; return 0;
     case CLI_OPT_CUSTOM: return o->parse(cmd, given, v, o->dest);
     case CLI_OPT_DOUBLE: {
@@ -183,7 +179,7 @@ static int parse_option(const cli_spec *s, int argc, char **argv, int *i) {
     return cli_fail(s->cmd, AFSIM_ERR_INPUT, "%s '%s' (see afsim %s --help)%s%s%s", s->unknown ? s->unknown : "unknown option",
                     a, s->cmd, near[0] ? "; did you mean " : "", near, near[0] ? "?" : "");
   }
-  if (o->kind != CLI_OPT_FLAG && !v) {
+  if (takes_value(o) && !v) {
     if (*i + 1 >= argc) {
       if (o->kind == CLI_OPT_SET) return cli_fail(s->cmd, AFSIM_ERR_INPUT, "--set needs SECTION.KEY=VALUE");
       return cli_fail(s->cmd, AFSIM_ERR_INPUT, "%s needs a value %s", a, o->need ? o->need : o->meta);

@@ -16,6 +16,7 @@
 
 typedef enum cli_opt_kind {
   CLI_OPT_FLAG,   /* int *dest = 1 */
+  CLI_OPT_BIT,    /* unsigned *dest |= bit (a flag among several that set bits of one mask) */
   CLI_OPT_STRING, /* const char **dest = the argument (the last one given wins) */
   CLI_OPT_DOUBLE, /* double *dest, a finite number in [min, max] */
   CLI_OPT_INT,    /* int *dest, a whole number in [min, max] ("8" or "8.0" or "1e3") */
@@ -51,6 +52,7 @@ typedef struct cli_opt {
   cli_opt_parser parse; /* CLI_OPT_CUSTOM */
   int *seen;            /* if not NULL, set to 1 when the option is given */
   const char *json;     /* cli_opt_json echoes the value under this key (NULL: not echoed) */
+  unsigned bit;         /* CLI_OPT_BIT */
 } cli_opt;
 
 /* The rows every command shares (docs/cli.md). */
@@ -102,9 +104,6 @@ void cli_opt_help(FILE *f, const cli_opt *opts, size_t nopts);
 /* Positional arguments: the config file (ctx: the cli_config_args; KEY=VALUE refused with
  * the --set hint, and a second file). */
 int cli_positional_config(const char *cmd, void *ctx, const char *arg);
-
-/* The row named name (or with that alias) of a table, or NULL. */
-const cli_opt *cli_opt_find(const cli_opt *opts, size_t nopts, const char *name);
 
 /* Echo, in table order, every option with a JSON key: flags as booleans, strings (null when
  * not given), numbers. */

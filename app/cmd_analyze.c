@@ -27,7 +27,9 @@ typedef struct analyze_args {
   afsim_analysis_opts o;
   const char *run, *prefix, *output;
   int json, quiet;
-  int psd, svd, incoherence, peaks, classify, all; /* the measures named */
+  unsigned measures;              /* the measures named */
+  char measure_names[16][40];     /* their options: "--psd", ... */
+  char all_help[256];             /* --all: the measures of AFSIM_ANALYZE_ALL */
 } analyze_args;
 
 #define NUMBER(nm, mt, dst, text)                                                                             \
@@ -36,22 +38,38 @@ typedef struct analyze_args {
 #define COUNT(nm, mt, dst, text)                                                                              \
   {.name = nm, .meta = mt, .kind = CLI_OPT_SIZE, .dest = (dst), .min = 1, .max = 1e18,                          \
    .bad = "must be a whole number >= 1", .help = text}
-#define MEASURE(nm, dst, text) {.name = nm, .kind = CLI_OPT_FLAG, .dest = (dst), .help = text}
+
+/* One flag per measure of the library's table (afsim/measures.h) that is computed from the
+ * window; the lyapunov measure comes with the run (its --lyapunov L is a number here). */
+static size_t measure_rows(analyze_args *a, cli_opt *rows) {
+  size_t n = 0;
+  for (size_t i = 0; i < afsim_measure_count() && n < 15; i++) {
+    const afsim_measure *m = afsim_measure_at(i);
+    if (!m->needs_kymograph) continue;
+    snprintf(a->measure_names[n], sizeof a->measure_names[n], "--%s", m->name);
+    rows[n] = (cli_opt){.name = a->measure_names[n], .kind = CLI_OPT_BIT, .dest = &a->measures, .bit = m->flag,
+                        .help = m->help};
+    n++;
+  }
+  size_t used = (size_t)snprintf(a->all_help, sizeof a->all_help, "the default set when none is named:");
+  for (size_t i = 0; i < afsim_measure_count() && used < sizeof a->all_help; i++)
+    if (afsim_measure_at(i)->flag & AFSIM_ANALYZE_ALL)
+      used += (size_t)snprintf(a->all_help + used, sizeof a->all_help - used, " %s", afsim_measure_at(i)->name);
+  rows[n++] = (cli_opt){.name = "--all", .kind = CLI_OPT_BIT, .dest = &a->measures, .bit = AFSIM_ANALYZE_ALL,
+                        .help = a->all_help};
+  return n;
+}
 
 static size_t analyze_rows(analyze_args *a, cli_opt *rows) {
   afsim_analysis_opts *o = &a->o;
-  const cli_opt table[] = {
+  const cli_opt window[] = {
       CLI_ROW_TRANSIENT("--tmin", &o->tmin, "start of the analysis window"),
       NUMBER("--tmax", "T1", &o->tmax, "its end"),
       NUMBER("--site", "X", &o->site, "site of the time series, PSD and attractor: the grid point nearest x = X\n(default L/2)"),
-      MEASURE("--psd", &a->psd, "temporal PSD at the site (Welch, Hann) and spatial power spectrum: peak\n"
-                                "frequency and wavenumber"),
-      MEASURE("--svd", &a->svd, "SVD/POD of the kymograph, raw (as the paper) and centred (time mean removed):\n"
-                                "energies Y_j, modes for 97 % and 99 %, reconstruction error"),
-      MEASURE("--incoherence", &a->incoherence, "local mean mu(x); strength of incoherence S (paper, and Gopal et al. 2014)"),
-      MEASURE("--peaks", &a->peaks, "peaks above a prominence, tracked: merging and emerging events"),
-      MEASURE("--classify", &a->classify, "homogeneous | stationary | pulsatory | chimera | merging-emerging | chaotic"),
-      MEASURE("--all", &a->all, "every measure"),
+  };
+  size_t n = CLI_ROWS_COPY(rows, window);
+  n += measure_rows(a, rows + n);
+  const cli_opt table[] = {
       {.name = "--png-prefix", .meta = "P", .kind = CLI_OPT_STRING, .dest = &a->prefix,
        .help = "figures P_kymograph.png, P_series, P_attractor, P_snapshot, P_psd,\n"
                "P_localmean, P_peaks, P_svd_raw, P_svd_centered"},
@@ -69,7 +87,7 @@ static size_t analyze_rows(analyze_args *a, cli_opt *rows) {
       COUNT("--modes", "N", &o->reconstruct_modes, "modes of the SVD reconstruction (3)"),
       NUMBER("--lyapunov", "L", &o->lyapunov, "largest Lyapunov exponent for --classify (default: the run's, if stored)"),
   };
-  return CLI_ROWS_COPY(rows, table);
+  return n + CLI_ROWS_COPY(rows + n, table);
 }
 
 /* The run file: one. */
@@ -90,10 +108,7 @@ static int analyze_validate(analyze_args *a) {
   if (cli_check_extension(cmd, "-o", a->output, "results file", "h5") || cli_check_output(cmd, "-o", a->output) ||
       cli_check_prefix(cmd, "--png-prefix", a->prefix))
     return CLI_BAD_INPUT;
-  unsigned m = (a->psd ? AFSIM_ANALYZE_PSD : 0) | (a->svd ? AFSIM_ANALYZE_SVD : 0) |
-               (a->incoherence ? AFSIM_ANALYZE_INCOHERENCE : 0) | (a->peaks ? AFSIM_ANALYZE_PEAKS : 0) |
-               (a->classify ? AFSIM_ANALYZE_CLASSIFY : 0) | (a->all ? AFSIM_ANALYZE_ALL : 0);
-  a->o.measures = m ? m : AFSIM_ANALYZE_ALL;
+  a->o.measures = a->measures ? a->measures : AFSIM_ANALYZE_ALL;
   return CLI_OK;
 }
 

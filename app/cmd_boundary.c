@@ -1,5 +1,4 @@
 /* afsim boundary: phase boundaries by root-finding, and their continuation. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

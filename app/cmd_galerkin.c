@@ -1,8 +1,5 @@
 /* afsim galerkin: the reduced M-mode models of the paper's Appendix A. */
-#include <errno.h>
-#include <limits.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,5 +1,4 @@
 /* afsim lsa: the dispersion relation of one parameter point (paper Sec. 3, Fig. 3). */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
