@@ -43,10 +43,9 @@ typedef struct sweep_args {
 
 static size_t sweep_rows(sweep_args *a, cli_opt *rows) {
   const cli_opt table[] = {
-      {.name = "--vary", .meta = "SPEC", .kind = CLI_OPT_LIST, .dest = &a->vary,
-       .help = "KEY:start:stop:count: count equally spaced values, both ends included (number\n"
-               "keys); KEY=v1,v2,...: listed values (any key); repeatable, the first --vary is\n"
-               "the slowest index"},
+      {.name = "--vary", .meta = "KEY:start:stop:count", .kind = CLI_OPT_LIST, .dest = &a->vary,
+       .help = "count equally spaced values, both ends included (number keys); or --vary\n"
+               "KEY=v1,v2,...: listed values (any key); repeatable, the first --vary is the slowest index"},
       {.name = "--seeds", .meta = "K", .kind = CLI_OPT_LONG, .dest = &a->seeds, .min = 1, .max = 1e18,
        .help = "K runs per point with init.seed = 1..K (needs init.type = random, or gauss2 in 2D)"},
       {.name = "--analyze", .meta = "LIST", .kind = CLI_OPT_STRING, .dest = &a->analyze,
