@@ -51,13 +51,13 @@ commands() {
   run "$A" galerkin --modes 3 "$EX/fig14.ini" --set time.T=30 -o galerkin.h5 --json --quiet
   run "$A" galerkin --modes 2 --variant paper "$EX/fig14.ini" --set time.T=30 --json --quiet
   [ "$fast" = fast ] && return
-  run "$A" run "$EX/fig16.ini" --set domain.Nx=64 --set domain.Ny=16 --set time.T=4 --set output.every=0.05 --set output.snapshots= \
+  run "$A" run "$EX/fig12.ini" --set domain.Nx=64 --set domain.Ny=16 --set time.T=4 --set output.every=0.05 --set output.snapshots= \
     -o 2d.h5 --quiet --json
   run "$A" analyze 2d.h5 --json -o analyze_2d.h5
   if command -v mpirun > /dev/null 2>&1; then # the distributed back-end (FFTW-MPI slabs)
     local mpi="mpirun --oversubscribe -np 2"
     [ "$(id -u)" = 0 ] && mpi="mpirun --oversubscribe --allow-run-as-root -np 2"
-    run $mpi "$A" run "$EX/fig16.ini" --set domain.Nx=64 --set domain.Ny=16 --set time.T=1 \
+    run $mpi "$A" run "$EX/fig12.ini" --set domain.Nx=64 --set domain.Ny=16 --set time.T=1 \
       --set time.scheme=etdrk4 --set time.dt=0.002 --set output.snapshots= -o 2d_mpi.h5 --quiet --json
   fi
   run "$A" phase --x R:0:4:21 --y Pe:0:160:21 -o phase.h5 --json

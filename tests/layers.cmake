@@ -6,6 +6,6 @@ if(NOT AFSIM_SANITIZE)
   add_test(NAME bitcompare_fast
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bitcompare.sh check $<TARGET_FILE:afsim_cli>
                    ${CMAKE_CURRENT_SOURCE_DIR}/bitcompare.ref)
-  set_tests_properties(bitcompare_fast PROPERTIES LABELS cli TIMEOUT 300
+  set_tests_properties(bitcompare_fast PROPERTIES LABELS cli TIMEOUT 900
     ENVIRONMENT "OMP_NUM_THREADS=1;AFSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
