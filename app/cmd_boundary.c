@@ -3,9 +3,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "afsim/lsa.h"
+#include "afsim/lsa_summary.h"
 #include "cli.h"
 #include "lsa_options.h"
 #include "commands.h"
@@ -124,18 +124,8 @@ static int boundary_validate(boundary_args *a, afsim_lsa_rule *rule) {
   return CLI_OK;
 }
 
-/* The boundaries found (count of them: one per --along value) with their fits. */
-typedef struct boundary_result {
-  size_t count;
-  double *values;
-  afsim_lsa_boundary *b;
-  afsim_lsa_fit fs, fo;
-  long evals;
-  double wall;
-} boundary_result;
-
 static void boundary_json(const boundary_args *a, const cli_opt *rows, size_t nrows, const afsim_lsa_problem *pb,
-                          const boundary_result *r) {
+                          const afsim_lsa_boundary_scan *r) {
   json_writer j;
   json_init(&j, stdout);
   json_begin_object(&j);
@@ -144,11 +134,11 @@ static void boundary_json(const boundary_args *a, const cli_opt *rows, size_t nr
     json_boundary_fields(&j, r->b);
     if (a->s.param == AFSIM_LSA_PE) {
       /* exact closed forms beside the root-finding (docs/lsa.md) */
-      afsim_lsa_analytic an;
-      afsim_lsa_analytic_eval(&pb->model, afsim_lsa_kappa(pb), &an);
-      json_kd(&j, "pe_onset_modes", afsim_lsa_pe_onset(pb, NULL, NULL, NULL));
-      json_kd(&j, "pe_c_continuous", an.pe_c);
-      json_kd(&j, "pe_eq13", an.pe_eq13);
+      afsim_lsa_summary sum;
+      afsim_lsa_summarize(pb, &sum);
+      json_kd(&j, "pe_onset_modes", sum.pe_onset_modes);
+      json_kd(&j, "pe_c_continuous", sum.pe_c);
+      json_kd(&j, "pe_eq13", sum.pe_eq13);
     }
   } else {
     json_ks(&j, "along", a->along_name);
@@ -163,20 +153,20 @@ static void boundary_json(const boundary_args *a, const cli_opt *rows, size_t nr
     json_end_array(&j);
     json_key(&j, "fits");
     json_begin_object(&j);
-    json_fit(&j, "stable_to_unstable", &r->fs);
-    json_fit(&j, "oscillatory_to_stationary", &r->fo);
+    json_fit(&j, "stable_to_unstable", &r->fit_stable);
+    json_fit(&j, "oscillatory_to_stationary", &r->fit_oscillatory);
     json_end_object(&j);
   }
   cli_opt_json(&j, rows, nrows); /* from, to, tol, scan */
   json_ks(&j, "rule", afsim_lsa_rule_name(pb->rule));
   json_kl(&j, "modes", (long long)afsim_lsa_mode_count(pb));
-  json_kl(&j, "evaluations", r->evals);
-  json_kd(&j, "wall_s", r->wall);
+  json_kl(&j, "evaluations", r->evaluations);
+  json_kd(&j, "wall_s", r->wall_s);
   json_end_object(&j);
   json_finish(&j);
 }
 
-static void boundary_text(const boundary_args *a, const boundary_result *r) {
+static void boundary_text(const boundary_args *a, const afsim_lsa_boundary_scan *r) {
   const char *vary_name = a->vary_name, *along_name = a->along_name;
   for (size_t i = 0; i < r->count; i++) {
     if (a->along_spec) printf("%s = %-10.6g ", along_name, r->values[i]);
@@ -186,41 +176,28 @@ static void boundary_text(const boundary_args *a, const boundary_result *r) {
     print_value("; oscillatory|stationary at ", r->b[i].oscillatory_to_stationary);
     printf("  [%s]\n", vary_name);
   }
-  const afsim_lsa_fit *fs = &r->fs, *fo = &r->fo;
+  const afsim_lsa_fit *fs = &r->fit_stable, *fo = &r->fit_oscillatory;
   if (a->along_spec) {
     printf("fit stable|unstable:          %s = %.6g + %.6g %s (rms %.3g); through 0: %.6g %s (rms %.3g)\n", vary_name,
            fs->intercept, fs->slope, along_name, fs->rms, fs->slope_origin, along_name, fs->rms_origin);
     printf("fit oscillatory|stationary:   %s = %.6g + %.6g %s (rms %.3g); through 0: %.6g %s (rms %.3g)\n",
            vary_name, fo->intercept, fo->slope, along_name, fo->rms, fo->slope_origin, along_name, fo->rms_origin);
   }
-  cli_summary(a->quiet, "afsim boundary: %ld classifications in %.3g s%s%s%s%s\n", r->evals, r->wall,
+  cli_summary(a->quiet, "afsim boundary: %ld classifications in %.3g s%s%s%s%s\n", r->evaluations, r->wall_s,
               a->output ? " -> " : "", a->output ? a->output : "", a->png ? (a->output ? ", " : " -> ") : "",
               a->png ? a->png : "");
 }
 
-/* The root-finding (once, or along KEY2 with the fits), then the file and the figure. */
+/* The root-finding (once, or along KEY2 with the fits: afsim_lsa_boundary_scan_run), then the
+ * file and the figure. */
 static afsim_status boundary_compute(const boundary_args *a, const afsim_lsa_problem *pb, const afsim_config *cfg,
-                                     boundary_result *r, afsim_error *err) {
-  const afsim_lsa_axis *al = &a->along;
-  for (size_t i = 0; i < r->count; i++)
-    r->values[i] = !a->along_spec            ? NAN
-                   : (int)i == al->count - 1 ? al->stop
-                                             : al->start + (al->stop - al->start) * (double)i / (al->count - 1);
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
-  afsim_status st;
-  if (a->along_spec) st = afsim_lsa_continue_boundary(pb, &a->s, al->param, r->count, r->values, r->b, &r->fs, &r->fo, err);
-  else st = afsim_lsa_find_boundary(pb, &a->s, r->b, err);
-  clock_gettime(CLOCK_MONOTONIC, &t1);
-  r->wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-  int along_param = a->along_spec ? (int)al->param : -1;
-  const afsim_lsa_fit *fs = a->along_spec ? &r->fs : NULL, *fo = a->along_spec ? &r->fo : NULL;
+                                     afsim_lsa_boundary_scan *r, afsim_error *err) {
+  afsim_status st = afsim_lsa_boundary_scan_run(pb, &a->s, a->along_spec ? &a->along : NULL, r, err);
+  const afsim_lsa_fit *fs = a->along_spec ? &r->fit_stable : NULL, *fo = a->along_spec ? &r->fit_oscillatory : NULL;
   if (st == AFSIM_OK && a->output)
-    st = afsim_lsa_boundary_write(a->output, cfg, &a->s, along_param, r->count, r->values, r->b, fs, fo, err);
+    st = afsim_lsa_boundary_write(a->output, cfg, &a->s, r->along, r->count, r->values, r->b, fs, fo, err);
   if (st == AFSIM_OK && a->png)
-    st = afsim_lsa_boundary_plot(a->png, pb, &a->s, along_param, r->count, r->values, r->b, fs, fo, err);
-  r->evals = 0;
-  for (size_t i = 0; st == AFSIM_OK && i < r->count; i++) r->evals += r->b[i].evaluations;
+    st = afsim_lsa_boundary_plot(a->png, pb, &a->s, r->along, r->count, r->values, r->b, fs, fo, err);
   return st;
 }
 
@@ -244,14 +221,10 @@ int cmd_boundary(int argc, char **argv) {
   pb.rule = rule;
   if (afsim_lsa_problem_set_modes(&pb, a.modes.nmax, a.modes.kmax, a.modes.nk, &err) != AFSIM_OK)
     return cli_fail_err(spec.cmd, &err);
-  boundary_result r = {.count = a.along_spec ? (size_t)a.along.count : 1};
-  r.values = malloc(r.count * sizeof *r.values);
-  r.b = malloc(r.count * sizeof *r.b);
-  if (!r.values || !r.b) rc = cli_fail(spec.cmd, AFSIM_ERR_NOMEM, "out of memory");
-  else if (boundary_compute(&a, &pb, &cfg, &r, &err) != AFSIM_OK) rc = cli_fail_err(spec.cmd, &err);
+  afsim_lsa_boundary_scan r;
+  if (boundary_compute(&a, &pb, &cfg, &r, &err) != AFSIM_OK) rc = cli_fail_err(spec.cmd, &err);
   else if (a.json) boundary_json(&a, rows, spec.nopts, &pb, &r);
   else boundary_text(&a, &r);
-  free(r.values);
-  free(r.b);
+  afsim_lsa_boundary_scan_free(&r);
   return rc;
 }

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "afsim/lsa.h"
+#include "afsim/lsa_summary.h"
 #include "cli.h"
 #include "lsa_options.h"
 #include "commands.h"
@@ -82,32 +83,29 @@ static void panel_title(const char *spec, char *out, size_t len) {
 }
 
 static void json_analytic(json_writer *j, const afsim_lsa_problem *pb) {
-  afsim_lsa_analytic an;
-  double kappa = afsim_lsa_kappa(pb);
-  afsim_lsa_analytic_eval(&pb->model, kappa, &an);
-  afsim_lsa_class onset_cls;
-  int on, om;
-  double onset = afsim_lsa_pe_onset(pb, &onset_cls, &on, &om);
+  afsim_lsa_summary sum;
+  afsim_lsa_summarize(pb, &sum);
+  int onset = isfinite(sum.pe_onset_modes);
   json_begin_object(j);
-  json_kd(j, "kappa", kappa);
-  json_kd(j, "s", an.s);
-  json_kd(j, "k2max_trace", an.k2max);
-  json_kd(j, "kmax_trace", sqrt(an.k2max));
-  json_kd(j, "trace_max", an.trace_max);
-  json_kd(j, "pe_c_trace", an.pe_trace);
-  json_kd(j, "k_c_trace", sqrt(an.k2_trace));
-  json_kd(j, "pe_c_det", an.pe_det);
-  json_kd(j, "k_c_det", sqrt(an.k2_det));
-  json_kd(j, "pe_c", an.pe_c);
-  json_ks(j, "pe_c_class", afsim_lsa_class_name(an.first_class));
-  json_kb(j, "det_always_positive", an.det_positive);
-  json_kd(j, "pe_eq13", an.pe_eq13);
-  json_kd(j, "pe_onset_modes", onset);
+  json_kd(j, "kappa", sum.kappa);
+  json_kd(j, "s", sum.s);
+  json_kd(j, "k2max_trace", sum.k2max_trace);
+  json_kd(j, "kmax_trace", sum.kmax_trace);
+  json_kd(j, "trace_max", sum.trace_max);
+  json_kd(j, "pe_c_trace", sum.pe_c_trace);
+  json_kd(j, "k_c_trace", sum.k_c_trace);
+  json_kd(j, "pe_c_det", sum.pe_c_det);
+  json_kd(j, "k_c_det", sum.k_c_det);
+  json_kd(j, "pe_c", sum.pe_c);
+  json_ks(j, "pe_c_class", afsim_lsa_class_name(sum.pe_c_class));
+  json_kb(j, "det_always_positive", sum.det_always_positive);
+  json_kd(j, "pe_eq13", sum.pe_eq13);
+  json_kd(j, "pe_onset_modes", sum.pe_onset_modes);
   json_key(j, "pe_onset_class");
-  if (isfinite(onset)) json_string(j, afsim_lsa_class_name(onset_cls));
+  if (onset) json_string(j, afsim_lsa_class_name(sum.pe_onset_class));
   else json_null(j);
   json_key(j, "pe_onset_n");
-  if (isfinite(onset)) json_long(j, on);
+  if (onset) json_long(j, sum.pe_onset_n);
   else json_null(j);
   json_end_object(j);
 }
