@@ -84,6 +84,12 @@ typedef struct afsim_tail {
   double coarse[2][2];
 } afsim_tail;
 void afsim_pde_watch_tail(const afsim_pde *pde, const double *u, afsim_tail *out);
+/* The same in two parts, for a distributed grid whose processes each hold some of the modes:
+ * the energy sums of the modes held here (sums of every process add up to the whole grid's),
+ * then the fractions of those sums (afsim_pde_watch_tail of one grid is the two in turn). */
+#define AFSIM_WATCH_SUMS 12
+void afsim_pde_watch_sums(const afsim_pde *pde, const double *u, double sums[AFSIM_WATCH_SUMS]);
+void afsim_pde_watch_tail_of_sums(const double sums[AFSIM_WATCH_SUMS], afsim_tail *out);
 
 /* Minima of A and I over the grid at the last evaluation of N, if that evaluation was
  * of the state at address u (returns 1; adaptive Dormand-Prince evaluates N at every

@@ -65,6 +65,8 @@ typedef struct run_ctx {
   grid_entry grids[MAX_GRIDS];
   int ngrids, nx, ny;
   double *good, t_good, h_good;
+  size_t good_cap;                   /* doubles good holds */
+  afsim_dist_run *dist;              /* a distributed run's grids (NULL: one process) */
   int good_valid, since_check, since_good;
   int neg_only, neg_off;             /* the event was a negative value only; such events ignored */
   int event_sampling;                /* the event came at a sample time (its sample not yet taken) */
@@ -266,8 +268,25 @@ static afsim_status record_grid(run_ctx *c, double t, afsim_error *err) {
   return AFSIM_OK;
 }
 
+/* The pde the solver steps on: the current grid's, or this process's slab of it (MPI; its
+ * one-process twin c->pde, on process 0 only, serves the samples and the transfers). */
+static afsim_pde *stepping(const run_ctx *c) { return c->dist ? afsim_dist_run_pde(c->dist) : c->pde; }
+static size_t step_len(const run_ctx *c) { return c->dist ? afsim_pde_state_len(stepping(c)) : c->len; }
+
+/* The watch's tails of the whole grid (distributed: the processes' sums added, collective). */
+static void watch_tail(const run_ctx *c, const afsim_pde *p, const double *u, afsim_tail *tl) {
+  if (!c->dist) {
+    afsim_pde_watch_tail(p, u, tl);
+    return;
+  }
+  double sums[AFSIM_WATCH_SUMS];
+  afsim_pde_watch_sums(p, u, sums);
+  afsim_dist_sum(sums, AFSIM_WATCH_SUMS);
+  afsim_pde_watch_tail_of_sums(sums, tl);
+}
+
 static void keep_good(run_ctx *c, const double *u, double t, double h) {
-  memcpy(c->good, u, c->len * sizeof(double));
+  memcpy(c->good, u, step_len(c) * sizeof(double));
   c->t_good = t;
   c->h_good = h;
   c->good_valid = 1;
@@ -282,19 +301,28 @@ static afsim_status on_step(void *ctx, double t, const double *u, int sampling, 
                             afsim_error *err) {
   (void)err;
   run_ctx *c = ctx;
-  afsim_pde *p = c->pde;
+  afsim_pde *p = stepping(c);
   const double tol = c->cfg->domain.refine_tol;
   afsim_tail tl;
-  afsim_pde_watch_tail(p, u, &tl);
+  watch_tail(c, p, u, &tl);
   double tail[2] = {fmax(tl.tail[0][0], tl.tail[1][0]), fmax(tl.tail[0][1], tl.tail[1][1])};
   double coarse[2] = {fmax(tl.coarse[0][0], tl.coarse[1][0]), fmax(tl.coarse[0][1], tl.coarse[1][1])};
-  double mA = 0, mI = 0;
-  size_t jA = 0, jI = 0;
+  double mA = 0, mI = 0, xA = 0, xI = 0;
   int have = afsim_pde_watch_mins(p, u, &mA, &mI), located = 0;
   if (!have && (sampling || ++c->since_check >= FIXED_CHECK_EVERY)) {
+    size_t jA = 0, jI = 0;
     afsim_pde_minima(p, u, &mA, &jA, &mI, &jI);
+    if (afsim_pde_npoints(p)) {
+      xA = afsim_pde_x(p)[jA];
+      xI = afsim_pde_x(p)[jI];
+    }
     have = located = 1;
     c->since_check = 0;
+  }
+  if (have && c->dist) { /* the whole grid's minima (every process has the same `have`) */
+    double v[2] = {mA, mI}, w[2] = {xA, xI};
+    afsim_dist_min_at(v, w, 2);
+    mA = v[0], mI = v[1], xA = w[0], xI = w[1];
   }
   int bad = (tail[0] > tol) | (c->dim == 2 && tail[1] > tol) << 1;
   int neg = have && !c->neg_off && !(mA >= -REFINE_NEG_TOL && mI >= -REFINE_NEG_TOL) &&
@@ -305,12 +333,11 @@ static afsim_status on_step(void *ctx, double t, const double *u, int sampling, 
     c->event = EVENT_REFINE;
     c->event_dir = bad;
     if (neg) {
-      const double *x = afsim_pde_x(p);
       int isA = !(mA >= -REFINE_NEG_TOL);
       int n = snprintf(c->event_why, sizeof c->event_why, "t = %.6g: %s = %.3g < 0", t, isA ? "A" : "I",
                        isA ? mA : mI);
       if (located && n > 0 && (size_t)n < sizeof c->event_why)
-        snprintf(c->event_why + n, sizeof c->event_why - (size_t)n, " at x = %.6g", x[isA ? jA : jI]);
+        snprintf(c->event_why + n, sizeof c->event_why - (size_t)n, " at x = %.6g", isA ? xA : xI);
     } else {
       snprintf(c->event_why, sizeof c->event_why, "t = %.6g: spectral tail %.3g > domain.refine_tol = %g", t,
                fmax(tail[0], tail[1]), tol);
@@ -381,9 +408,53 @@ static void steepest(run_ctx *c, afsim_pde *p, const double *u, double *xw, doub
   }
 }
 
+/* The grid of the stepping state has changed: room for the state to go back to. */
+static afsim_status fit_good(run_ctx *c, afsim_error *err) {
+  size_t n = step_len(c);
+  if (n <= c->good_cap) return AFSIM_OK;
+  double *g = realloc(c->good, n * sizeof(double));
+  if (!g) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  c->good = g;
+  c->good_cap = n;
+  return AFSIM_OK;
+}
+
+/* switch_grid of a distributed run (collective): src (this process's slab) gathered on
+ * process 0, which transfers it as a one-process run does (u: its global buffer; NULL on the
+ * others), then scattered on the new distributed grid. */
+static afsim_status switch_grid_dist(run_ctx *c, const double *src, int nx, int ny, double t, double *u,
+                                     afsim_error *err) {
+  afsim_dist_run_gather_from(c->dist, src, u);
+  afsim_pde *to = NULL;
+  afsim_error e;
+  afsim_error_clear(&e);
+  afsim_status rc = AFSIM_OK;
+  if (c->pde && (rc = get_grid(c, nx, ny, &to, &e)) == AFSIM_OK)
+    rc = afsim_pde_transfer(c->pde, u, to, c->ckbuf, c->scratch, &e);
+  afsim_status grc = afsim_dist_run_regrid(c->dist, nx, ny, rc == AFSIM_OK, err);
+  if (rc != AFSIM_OK) {
+    *err = e;
+    return rc;
+  }
+  if (grc != AFSIM_OK) return grc;
+  afsim_dist_run_scatter(c->dist, to ? c->ckbuf : NULL);
+  if (to) {
+    c->pde = to;
+    c->np = afsim_pde_npoints(to);
+    c->len = afsim_pde_state_len(to);
+  }
+  c->nx = nx;
+  c->ny = ny;
+  c->steps_since_change = 0;
+  c->calm_since[0] = c->calm_since[1] = INFINITY;
+  if ((rc = fit_good(c, err)) != AFSIM_OK) return rc;
+  return record_grid(c, t, err);
+}
+
 /* Put the state src (grid of c->pde) on grid nx x ny into u and make it current. */
 static afsim_status switch_grid(run_ctx *c, const double *src, int nx, int ny, double t, double *u,
                                 afsim_error *err) {
+  if (c->dist) return switch_grid_dist(c, src, nx, ny, t, u, err);
   afsim_pde *to;
   afsim_status rc = get_grid(c, nx, ny, &to, err);
   if (rc != AFSIM_OK) return rc;
@@ -428,14 +499,19 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
   const double origin = d0->t0;
   int first = 1;
   for (;;) {
+    /* the state stepped: u, or this process's slab of it (distributed; u is then process 0's
+     * global buffer for samples and transfers, NULL on the others) */
+    double *s = c->dist ? afsim_dist_run_state(c->dist) : u;
     c->event = EVENT_NONE;
     c->since_check = 0;
-    afsim_pde_watch_reset(c->pde);
-    keep_good(c, u, o.t0, *h);
+    afsim_pde_watch_reset(stepping(c));
+    keep_good(c, s, o.t0, *h);
     afsim_stats st;
     afsim_error e;
     afsim_error_clear(&e);
-    afsim_status rc = afsim_integrate(afsim_pde_system(c->pde), u, &o, &ob, &st, h, &e);
+    afsim_status rc = c->dist ? afsim_integrate(afsim_dist_run_system(c->dist), s, &o,
+                                                afsim_dist_run_observer(c->dist, &ob), &st, h, &e)
+                              : afsim_integrate(afsim_pde_system(c->pde), u, &o, &ob, &st, h, &e);
     add_stats(stats, &st, first);
     first = 0;
     double t_new;
@@ -444,7 +520,7 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
     if (rc == AFSIM_INTERRUPTED && c->event == EVENT_COARSEN) {
       if (c->event_dir & 1) nx /= 2;
       else ny /= 2;
-      src = u;
+      src = s;
       t_new = st.t_end;
       c->n_coarsen++;
       c->t_last_coarsen = t_new;
@@ -455,7 +531,7 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
         c->event_dir = 1;
         if (c->dim == 2) {
           afsim_tail tl;
-          afsim_pde_watch_tail(c->pde, c->good, &tl);
+          watch_tail(c, stepping(c), c->good, &tl);
           c->event_dir = fmax(tl.tail[0][1], tl.tail[1][1]) > fmax(tl.tail[0][0], tl.tail[1][0]) ? 2 : 1;
         }
       }
@@ -476,7 +552,7 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
                    c->event_why);
           c->opts->warning(c->opts->ctx, msg);
         }
-        memcpy(u, c->good, c->len * sizeof(double));
+        memcpy(s, c->good, step_len(c) * sizeof(double));
         *h = c->h_good;
         t_new = c->t_good;
         o.t0 = t_new;
@@ -492,8 +568,10 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
         const char *fixed_note = c->stepper->embedded_order > 0 ? "" : ", lower time.dt";
         double xw, yw, width;
         int field;
-        steepest(c, c->pde, u, &xw, &yw, &width, &field);
-        double dx = afsim_spectral_len(afsim_pde_spectral(c->pde), 0) / c->nx;
+        if (c->dist) afsim_dist_run_gather_from(c->dist, s, u); /* process 0 looks at the whole state */
+        if (c->pde) steepest(c, c->pde, u, &xw, &yw, &width, &field);
+        else xw = yw = width = 0, field = 0;
+        double dx = (c->dim == 2 ? c->cfg->domain.Lx : c->cfg->domain.L) / c->nx;
         c->nmax_stop = 1;
         if (c->dim == 2)
           return afsim_error_set(err, AFSIM_ERR_RUN,
@@ -683,6 +761,55 @@ static afsim_status close_file(run_ctx *c, const char *status, afsim_error *err)
   return afsim_runfile_close(rf, status, res->output, sizeof res->output, err);
 }
 
+/* The grids of a refining run: the starting one, the finest, and the watch's first values. */
+static void refine_start(run_ctx *c) {
+  const afsim_config *cfg = c->cfg;
+  c->dim = cfg->domain.dim == 2 ? 2 : 1;
+  c->nx = c->nx0 = c->dim == 2 ? cfg->domain.Nx : cfg->domain.N;
+  c->ny = c->ny0 = c->dim == 2 ? cfg->domain.Ny : 1;
+  c->nx_max = c->refine ? afsim_config_n_max(cfg, 0) : c->nx0;
+  c->ny_max = c->refine && c->dim == 2 ? afsim_config_n_max(cfg, 1) : c->ny0;
+  c->watch_tail_max = 0;
+  c->watch_A_min = c->watch_I_min = c->I_min = INFINITY;
+  c->calm_since[0] = c->calm_since[1] = INFINITY;
+  c->hold = COARSEN_HOLD;
+  c->t_last_coarsen = -INFINITY;
+}
+
+/* A process other than 0 of a refining distributed run: the sample index (process 0 takes
+ * the samples), and the watch and grid changes in step with process 0 (integrate_refining). */
+static afsim_status worker_sample(void *ctx, double t, long sample_index, const double *u, const afsim_stats *st,
+                                  afsim_error *err) {
+  (void)t, (void)u, (void)st, (void)err;
+  run_ctx *c = ctx;
+  c->res->samples = sample_index + 1;
+  return AFSIM_OK;
+}
+
+static afsim_status worker_integrate(void *ctx, afsim_dist_run *dist, const afsim_driver_opts *d, double *h,
+                                     afsim_stats *stats, afsim_error *err) {
+  run_ctx *c = ctx;
+  afsim_dist_run_grid(dist, &c->nx, &c->ny);
+  afsim_status rc = fit_good(c, err);
+  if (rc != AFSIM_OK) return rc;
+  afsim_observer obs = {.ctx = c, .sample = worker_sample};
+  return integrate_refining(c, NULL, d, &obs, stats, h, err);
+}
+
+static afsim_status refine_worker(afsim_dist_run *dist, const afsim_config *cfg, const afsim_run_opts *opts,
+                                  const afsim_stepper_type *stepper, afsim_run_result *res, afsim_error *err) {
+  afsim_run_opts quiet = *opts;
+  quiet.warning = NULL; /* process 0 reports */
+  run_ctx c = {.cfg = cfg, .opts = &quiet, .res = res, .stepper = stepper, .dist = dist, .refine = 1};
+  refine_start(&c);
+  afsim_status rc = afsim_dist_run_worker(dist, cfg, opts, worker_integrate, &c, res, err);
+  free(c.good);
+  free(c.rec_t);
+  free(c.rec_nx);
+  free(c.rec_ny);
+  return rc;
+}
+
 afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_in, afsim_run_result *res,
                             afsim_error *err) {
   afsim_run_opts opts0 = {0};
@@ -706,28 +833,18 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
   afsim_dist_run *dist = NULL;
   afsim_status drc = afsim_dist_run_create(&dist, cfg, opts, err);
   if (drc != AFSIM_OK) return drc;
-  if (dist && !afsim_dist_run_is_root(dist)) return afsim_dist_run_worker(dist, cfg, opts, res, err);
+  int refine = strcmp(cfg->domain.refine, "auto") == 0;
+  if (dist && !afsim_dist_run_is_root(dist))
+    return refine ? refine_worker(dist, cfg, opts, stepper, res, err)
+                  : afsim_dist_run_worker(dist, cfg, opts, NULL, NULL, res, err);
 
-  run_ctx c = {.cfg = cfg, .opts = opts, .res = res, .stepper = stepper};
-  c.refine = strcmp(cfg->domain.refine, "auto") == 0 && !dist;
-  if (dist && strcmp(cfg->domain.refine, "auto") == 0 && opts->warning)
-    opts->warning(opts->ctx, "domain.refine = auto does not refine distributed (MPI) runs yet: the grid stays "
-                             "domain.Nx x domain.Ny (run on one process to refine)");
-  c.dim = cfg->domain.dim == 2 ? 2 : 1;
-  c.nx = c.nx0 = c.dim == 2 ? cfg->domain.Nx : cfg->domain.N;
-  c.ny = c.ny0 = c.dim == 2 ? cfg->domain.Ny : 1;
-  c.nx_max = c.refine ? afsim_config_n_max(cfg, 0) : c.nx0;
-  c.ny_max = c.refine && c.dim == 2 ? afsim_config_n_max(cfg, 1) : c.ny0;
+  run_ctx c = {.cfg = cfg, .opts = opts, .res = res, .stepper = stepper, .dist = dist, .refine = refine};
+  refine_start(&c);
   c.nx_out = afsim_config_output_n(cfg, 0);
   c.ny_out = c.dim == 2 ? afsim_config_output_n(cfg, 1) : 1;
   c.np_out = (size_t)c.nx_out * (size_t)c.ny_out;
   c.np_max = (size_t)c.nx_max * (size_t)c.ny_max;
   c.len_max = 4 * (size_t)(c.nx_max / 2 + 1) * (size_t)c.ny_max;
-  c.watch_tail_max = 0;
-  c.watch_A_min = c.watch_I_min = c.I_min = INFINITY;
-  c.calm_since[0] = c.calm_since[1] = INFINITY;
-  c.hold = COARSEN_HOLD;
-  c.t_last_coarsen = -INFINITY;
   afsim_status rc = afsim_pde_create(&c.pde, cfg, err);
   if (rc != AFSIM_OK) {
     afsim_dist_run_finish(dist, rc, err, res);
@@ -736,7 +853,7 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
   c.grids[c.ngrids++] = (grid_entry){c.pde, c.nx, c.ny};
   c.np = afsim_pde_npoints(c.pde);
   c.len = afsim_pde_state_len(c.pde);
-  if (dist) c.np_max = c.np_out = c.np, c.len_max = c.len; /* process 0 holds the whole grid */
+  if (dist && !c.refine) c.np_max = c.np_out = c.np, c.len_max = c.len; /* process 0 holds the whole grid */
   double *u = malloc(c.len_max * sizeof(double));
   c.A = malloc(2 * c.np_max * sizeof(double));
   c.u_last = malloc(c.len_max * sizeof(double));
@@ -746,6 +863,7 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
   c.ny_last = c.ny;
   if (c.refine) {
     c.good = malloc(c.len_max * sizeof(double));
+    c.good_cap = c.len_max;
     c.scratch = malloc(4 * c.np_max * sizeof(double));
   }
   if (c.np_out != c.np_max) c.Ao = malloc(2 * c.np_out * sizeof(double));
@@ -866,12 +984,15 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
   afsim_observer obs = {.ctx = &c, .sample = on_sample, .progress = on_progress};
   afsim_error run_err;
   afsim_error_clear(&run_err);
-  if (dist) afsim_dist_run_start(dist, &d, h, u);
-  afsim_status run_rc =
-      c.refine ? integrate_refining(&c, u, &d, &obs, &res->stats, &h, &run_err)
-               : afsim_integrate(dist ? afsim_dist_run_system(dist) : afsim_pde_system(c.pde),
-                                 dist ? afsim_dist_run_state(dist) : u, &d,
-                                 dist ? afsim_dist_run_observer(dist, &obs) : &obs, &res->stats, &h, &run_err);
+  /* distributed: the other processes get the options, the grid (a refining run's initial
+   * data or checkpoint may be on a finer one) and the state */
+  afsim_status run_rc = dist ? afsim_dist_run_start(dist, &d, h, u, c.nx, c.ny, res->samples, &run_err) : AFSIM_OK;
+  if (run_rc == AFSIM_OK)
+    run_rc = c.refine ? integrate_refining(&c, u, &d, &obs, &res->stats, &h, &run_err)
+                      : afsim_integrate(dist ? afsim_dist_run_system(dist) : afsim_pde_system(c.pde),
+                                        dist ? afsim_dist_run_state(dist) : u, &d,
+                                        dist ? afsim_dist_run_observer(dist, &obs) : &obs, &res->stats, &h,
+                                        &run_err);
   if (dist) afsim_dist_run_gather(dist, u); /* the final state, for the checkpoint below */
   if (c.twin) res->lyapunov = afsim_lyapunov_estimate(&c.lyap);
   if (run_rc == AFSIM_ERR_INPUT && c.rf) {

@@ -483,10 +483,14 @@ void afsim_pde_neutral_mask(const afsim_pde *p, double *mask) {
 
 /* ---- resolution watch and grid transfer (domain.refine = auto; src/core/refine.c) ---- */
 
-void afsim_pde_watch_tail(const afsim_pde *p, const double *u, afsim_tail *out) {
+void afsim_pde_watch_sums(const afsim_pde *p, const double *u, double sums[AFSIM_WATCH_SUMS]) {
   const double *w = afsim_spectral_weight(p->sp);
   const unsigned char *code = p->tail_code;
   const size_t nm = p->nmodes;
+  int row0, nrows;
+  afsim_spectral_rows(p->sp, &row0, &nrows);
+  /* the mean (mode 0 of the whole grid) is held where row 0 is: the first mode there */
+  const size_t first = row0 == 0 ? 1 : 0;
   for (int f = 0; f < 2; f++) {
     const double *c = u + 2 * (size_t)f * nm;
     double total = 0, s[4] = {0, 0, 0, 0};
@@ -500,7 +504,7 @@ void afsim_pde_watch_tail(const afsim_pde *p, const double *u, afsim_tail *out) 
       total = e0 + e1 + e2;
       s[0] = e2;
       s[2] = e1 + e2;
-    } else for (size_t m = 1; m < nm; m++) {
+    } else for (size_t m = first; m < nm; m++) {
       double e = w[m] * (c[2 * m] * c[2 * m] + c[2 * m + 1] * c[2 * m + 1]);
       total += e;
       unsigned k = code[m];
@@ -511,14 +515,30 @@ void afsim_pde_watch_tail(const afsim_pde *p, const double *u, afsim_tail *out) 
         if (k & 8) s[3] += e;
       }
     }
+    double *o = sums + 6 * f;
+    o[0] = total;
+    for (int r = 0; r < 4; r++) o[1 + r] = s[r];
+    o[5] = first && nm ? c[0] * c[0] : 0;
+  }
+}
+
+void afsim_pde_watch_tail_of_sums(const double sums[AFSIM_WATCH_SUMS], afsim_tail *out) {
+  for (int f = 0; f < 2; f++) {
+    const double *o = sums + 6 * f;
     /* a perturbation at round-off level (a decayed, homogeneous state) has a flat spectrum
      * of noise: energies below 1e-18 (1 + mean^2), amplitudes of 1e-9, do not count */
-    total += 1e-18 * (1 + c[0] * c[0]);
+    double total = o[0] + 1e-18 * (1 + o[5]);
     for (int d = 0; d < 2; d++) {
-      out->tail[f][d] = s[d] / total;
-      out->coarse[f][d] = s[2 + d] / total;
+      out->tail[f][d] = o[1 + d] / total;
+      out->coarse[f][d] = o[3 + d] / total;
     }
   }
+}
+
+void afsim_pde_watch_tail(const afsim_pde *p, const double *u, afsim_tail *out) {
+  double sums[AFSIM_WATCH_SUMS];
+  afsim_pde_watch_sums(p, u, sums);
+  afsim_pde_watch_tail_of_sums(sums, out);
 }
 
 void afsim_pde_watch_reset(afsim_pde *p) { p->watch_u = NULL; }
@@ -535,6 +555,12 @@ void afsim_pde_minima(afsim_pde *p, const double *u, double *minA, size_t *jA, d
   p->watch_u = NULL; /* the scratch no longer holds the last evaluation's fields */
   const double *A = p->fields, *Iv = p->fields + p->npoints;
   size_t ja = 0, ji = 0;
+  if (!p->npoints) { /* a slab of no rows (a distributed grid of few rows) */
+    *minA = *minI = INFINITY;
+    if (jA) *jA = 0;
+    if (jI) *jI = 0;
+    return;
+  }
   for (size_t j = 1; j < p->npoints; j++) {
     if (A[j] < A[ja] || (isnan(A[j]) && !isnan(A[ja]))) ja = j;
     if (Iv[j] < Iv[ji] || (isnan(Iv[j]) && !isnan(Iv[ji]))) ji = j;
