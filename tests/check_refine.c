@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <unistd.h>
 
 #include "afsim/io.h"
@@ -17,10 +18,14 @@
 #include "afsim/run.h"
 #include "testutil.h"
 
-static void configure(afsim_config *cfg, const char *const *sets, size_t n) {
+/* The defaults, then sets[0..n), then extra[0..nextra) (later settings win). */
+static void configure(afsim_config *cfg, const char *const *sets, size_t n, const char *const *extra, size_t nextra) {
   afsim_error err;
   afsim_config_defaults(cfg);
-  for (size_t i = 0; i < n; i++) CHECK_MSG(afsim_config_set(cfg, sets[i], &err) == AFSIM_OK, "%s", err.msg);
+  for (size_t i = 0; i < n + nextra; i++) {
+    const char *kv = i < n ? sets[i] : extra[i - n];
+    CHECK_MSG(afsim_config_set(cfg, kv, &err) == AFSIM_OK, "%s", err.msg);
+  }
   CHECK_MSG(afsim_config_finalize(cfg, &err) == AFSIM_OK, "%s", err.msg);
 }
 
@@ -82,17 +87,24 @@ static afsim_status run(const afsim_config *cfg, const char *path, afsim_run_res
   return afsim_simulate(cfg, &o, res, err);
 }
 
+/* A run of configure(sets, extra) into dir/name (path: its file name). */
+static afsim_status run_case(const char *dir, const char *name, const char *const *sets, size_t n,
+                             const char *const *extra, size_t nextra, char path[512], afsim_run_result *res,
+                             afsim_error *err) {
+  afsim_config cfg;
+  configure(&cfg, sets, n, extra, nextra);
+  snprintf(path, 512, "%s/%s", dir, name);
+  return run(&cfg, path, res, err);
+}
+
 /* The coarse case refines, stays >= 0, and agrees with a fixed run on the finest grid it used
  * and on one twice as fine; samples stay on the starting grid; output.N = N/2 stores every
  * other point. */
-static int test_needs_refinement(const char *dir) {
+static void test_needs_refinement(const char *dir) {
   afsim_error err;
   afsim_run_result res;
-  afsim_config cfg;
-  configure(&cfg, coarse_case, NCOARSE);
   char pa[512], pf[512], ph[512];
-  snprintf(pa, sizeof pa, "%s/auto.h5", dir);
-  afsim_status rc = run(&cfg, pa, &res, &err);
+  afsim_status rc = run_case(dir, "auto.h5", coarse_case, NCOARSE, NULL, 0, pa, &res, &err);
   CHECK_MSG(rc == AFSIM_OK, "%s", err.msg);
   int nused = (int)attr(pa, "N_used_max");
   CHECK_MSG(nused >= 128 && attr(pa, "refinements") >= 2, "N used %d after %g refinements", nused,
@@ -104,16 +116,11 @@ static int test_needs_refinement(const char *dir) {
   CHECK_MSG(imin >= -1e-6, "I = %.3g < 0 in a stored sample", imin);
   for (int twice = 0; twice < 2; twice++) {
     int n = nused << twice;
-    char set[64], set2[] = "domain.refine=off";
+    char set[64], name[64];
     snprintf(set, sizeof set, "domain.N=%d", n);
-    const char *s[NCOARSE + 2];
-    for (size_t i = 0; i < NCOARSE; i++) s[i] = coarse_case[i];
-    s[NCOARSE] = set;
-    s[NCOARSE + 1] = set2;
-    afsim_config fc;
-    configure(&fc, s, NCOARSE + 2);
-    snprintf(pf, sizeof pf, "%s/fixed%d.h5", dir, n);
-    CHECK(run(&fc, pf, &res, &err) == AFSIM_OK);
+    snprintf(name, sizeof name, "fixed%d.h5", n);
+    const char *fixed[] = {set, "domain.refine=off"};
+    CHECK(run_case(dir, name, coarse_case, NCOARSE, fixed, 2, pf, &res, &err) == AFSIM_OK);
     field ff = read_run(pf);
     double d = max_diff(&fa, &ff, (size_t)n / 32);
     printf("refined run vs fixed N = %d: max |diff| %.3g\n", n, d);
@@ -121,34 +128,23 @@ static int test_needs_refinement(const char *dir) {
     field_free(&ff);
   }
   /* output.N = 16: every other point of the 32-point output */
-  const char *s[NCOARSE + 1];
-  for (size_t i = 0; i < NCOARSE; i++) s[i] = coarse_case[i];
-  s[NCOARSE] = "output.N=16";
-  afsim_config hc;
-  configure(&hc, s, NCOARSE + 1);
-  snprintf(ph, sizeof ph, "%s/half.h5", dir);
-  CHECK(run(&hc, ph, &res, &err) == AFSIM_OK);
+  const char *half[] = {"output.N=16"};
+  CHECK(run_case(dir, "half.h5", coarse_case, NCOARSE, half, 1, ph, &res, &err) == AFSIM_OK);
   field fh = read_run(ph);
   CHECK(fh.np == 16);
   CHECK_MSG(max_diff(&fh, &fa, 2) == 0, "output.N = 16 is not every other point of the N = 32 output");
   field_free(&fh);
   field_free(&fa);
-  return nused;
 }
 
 /* N_max = 128 is not enough: exit status 1, every sample so far kept, the message names
  * where, how wide, the N reached and the cure. */
 static void test_nmax_stop(const char *dir) {
+  const char *nmax[] = {"domain.N_max=128"};
   afsim_error err;
   afsim_run_result res;
-  const char *s[NCOARSE + 1];
-  for (size_t i = 0; i < NCOARSE; i++) s[i] = coarse_case[i];
-  s[NCOARSE] = "domain.N_max=128";
-  afsim_config cfg;
-  configure(&cfg, s, NCOARSE + 1);
   char p[512];
-  snprintf(p, sizeof p, "%s/nmax.h5", dir);
-  afsim_status rc = run(&cfg, p, &res, &err);
+  afsim_status rc = run_case(dir, "nmax.h5", coarse_case, NCOARSE, nmax, 1, p, &res, &err);
   CHECK(rc == AFSIM_ERR_RUN);
   printf("N_max stop: %s\n", err.msg);
   CHECK_MSG(strstr(err.msg, "N = 128") && strstr(err.msg, "N_max") && strstr(err.msg, "x = ") &&
@@ -179,7 +175,7 @@ static void test_resume(const char *dir) {
   afsim_error err;
   afsim_run_result res;
   afsim_config cfg;
-  configure(&cfg, coarse_case, NCOARSE);
+  configure(&cfg, coarse_case, NCOARSE, NULL, 0);
   char pa[512], pr[512];
   snprintf(pa, sizeof pa, "%s/auto.h5", dir);
   snprintf(pr, sizeof pr, "%s/resumed.h5", dir);
@@ -213,16 +209,10 @@ static void test_resume(const char *dir) {
 static void test_off_unchanged(const char *dir) {
   afsim_error err;
   afsim_run_result res;
-  const char *s[] = {"domain.L=40", "domain.N=256", "time.T=4", "output.every=0.5"};
-  const char *s_off[] = {"domain.L=40", "domain.N=256", "time.T=4", "output.every=0.5", "domain.refine=off"};
-  afsim_config ca, co;
-  configure(&ca, s, 4);
-  configure(&co, s_off, 5);
+  const char *s[] = {"domain.L=40", "domain.N=256", "time.T=4", "output.every=0.5"}, *off[] = {"domain.refine=off"};
   char pa[512], po[512];
-  snprintf(pa, sizeof pa, "%s/r_auto.h5", dir);
-  snprintf(po, sizeof po, "%s/r_off.h5", dir);
-  CHECK(run(&ca, pa, &res, &err) == AFSIM_OK);
-  CHECK(run(&co, po, &res, &err) == AFSIM_OK);
+  CHECK(run_case(dir, "r_auto.h5", s, 4, NULL, 0, pa, &res, &err) == AFSIM_OK);
+  CHECK(run_case(dir, "r_off.h5", s, 4, off, 1, po, &res, &err) == AFSIM_OK);
   CHECK(attr(pa, "refinements") == 0);
   CHECK(isnan(attr(po, "refinements")));
   field a = read_run(pa), b = read_run(po);
@@ -237,11 +227,8 @@ static void test_2d(const char *dir) {
   afsim_run_result res;
   const char *s[] = {"domain.dim=2", "domain.Lx=20", "domain.Ly=2", "domain.Nx=16", "domain.Ny=16",
                      "init.type=mode", "init.n=3", "init.amp=0.2", "time.T=3", "output.every=0.5"};
-  afsim_config cfg;
-  configure(&cfg, s, sizeof s / sizeof *s);
   char p[512];
-  snprintf(p, sizeof p, "%s/r2d.h5", dir);
-  afsim_status rc = run(&cfg, p, &res, &err);
+  afsim_status rc = run_case(dir, "r2d.h5", s, sizeof s / sizeof *s, NULL, 0, p, &res, &err);
   CHECK_MSG(rc == AFSIM_OK, "%s", err.msg);
   double nx = attr(p, "Nx_used_max"), ny = attr(p, "Ny_used_max");
   printf("2D: Nx used %g, Ny used %g\n", nx, ny);
@@ -262,16 +249,10 @@ static void test_coarsen(const char *dir) {
   afsim_run_result res;
   const char *s[] = {"domain.L=40", "domain.N=32", "model.Pe=5", "init.width=0.3", "init.amp=0.5", "time.T=60",
                      "output.every=1"};
-  const char *f[] = {"domain.L=40", "domain.N=256", "model.Pe=5", "init.width=0.3", "init.amp=0.5", "time.T=60",
-                     "output.every=1", "domain.refine=off"};
-  afsim_config ca, cf;
-  configure(&ca, s, 7);
-  configure(&cf, f, 8);
+  const char *fixed[] = {"domain.N=256", "domain.refine=off"};
   char pa[512], pf[512];
-  snprintf(pa, sizeof pa, "%s/coarsen.h5", dir);
-  snprintf(pf, sizeof pf, "%s/coarsen_fixed.h5", dir);
-  CHECK(run(&ca, pa, &res, &err) == AFSIM_OK);
-  CHECK(run(&cf, pf, &res, &err) == AFSIM_OK);
+  CHECK(run_case(dir, "coarsen.h5", s, 7, NULL, 0, pa, &res, &err) == AFSIM_OK);
+  CHECK(run_case(dir, "coarsen_fixed.h5", s, 7, fixed, 2, pf, &res, &err) == AFSIM_OK);
   CHECK_MSG(attr(pa, "coarsenings") >= 2 && attr(pa, "N_used_max") >= 256, "%g coarsenings from N = %g",
             attr(pa, "coarsenings"), attr(pa, "N_used_max"));
   field a = read_run(pa), b = read_run(pf);
@@ -290,21 +271,10 @@ static void test_fixed_step(const char *dir) {
   afsim_error err;
   afsim_run_result res;
   /* the coarse case without its last entry, time.rtol (a fixed-step scheme refuses it) */
-  const size_t nb = NCOARSE - 1;
-  const char *s[NCOARSE + 1], *f[NCOARSE + 3];
-  for (size_t i = 0; i < nb; i++) s[i] = f[i] = coarse_case[i];
-  s[nb] = f[nb] = "time.scheme=etdrk4";
-  s[nb + 1] = f[nb + 1] = "time.dt=0.005";
-  f[nb + 2] = "domain.N=512";
-  f[nb + 3] = "domain.refine=off";
-  afsim_config ca, cf;
-  configure(&ca, s, nb + 2);
-  configure(&cf, f, nb + 4);
+  const char *etd[] = {"time.scheme=etdrk4", "time.dt=0.005", "domain.N=512", "domain.refine=off"};
   char pa[512], pf[512];
-  snprintf(pa, sizeof pa, "%s/etd.h5", dir);
-  snprintf(pf, sizeof pf, "%s/etd_fixed.h5", dir);
-  CHECK_MSG(run(&ca, pa, &res, &err) == AFSIM_OK, "%s", err.msg);
-  CHECK(run(&cf, pf, &res, &err) == AFSIM_OK);
+  CHECK_MSG(run_case(dir, "etd.h5", coarse_case, NCOARSE - 1, etd, 2, pa, &res, &err) == AFSIM_OK, "%s", err.msg);
+  CHECK(run_case(dir, "etd_fixed.h5", coarse_case, NCOARSE - 1, etd, 4, pf, &res, &err) == AFSIM_OK);
   CHECK_MSG(attr(pa, "N_used_max") == 512 && attr(pa, "refinements") >= 1, "etdrk4: N used %g",
             attr(pa, "N_used_max"));
   field a = read_run(pa), b = read_run(pf);
@@ -313,6 +283,19 @@ static void test_fixed_step(const char *dir) {
   CHECK_MSG(d < 5e-5, "etdrk4: refined run differs from fixed N = 512 by %.3g", d);
   field_free(&a);
   field_free(&b);
+}
+
+/* The test's own scratch directory: its files, then itself. */
+static void remove_dir(const char *dir) {
+  DIR *d = opendir(dir);
+  struct dirent *e;
+  char p[1024];
+  while (d && (e = readdir(d)))
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") &&
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name) < (int)sizeof p)
+      unlink(p);
+  if (d) closedir(d);
+  if (rmdir(dir) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
 int main(void) {
@@ -325,8 +308,6 @@ int main(void) {
   test_2d(dir);
   test_coarsen(dir);
   test_fixed_step(dir);
-  char cmd[600];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+  remove_dir(dir);
   return TEST_SUMMARY();
 }

@@ -2,6 +2,7 @@
 #include "afsim/run.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,6 +93,17 @@ typedef struct run_ctx {
 } run_ctx;
 
 
+/* A warning through the caller's callback (opts.warning; none: nothing). */
+static void warn(const run_ctx *c, const char *fmt, ...) {
+  if (!c->opts->warning) return;
+  char msg[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  c->opts->warning(c->opts->ctx, msg);
+}
+
 static const char *cure(const afsim_config *cfg) {
   if (strcmp(cfg->domain.refine, "auto") == 0 && cfg->domain.dim == 1)
     return "likely cures: raise domain.N_max, set domain.dealias = 2/3, or lower time.rtol";
@@ -162,15 +174,11 @@ static afsim_status on_sample(void *ctx, double t, long sample_index, const doub
   if (tail > c->res->tail_fraction_max) c->res->tail_fraction_max = tail;
   if (tail > RESOLUTION_WARN_FRACTION && !c->warned && !c->refine) {
     c->warned = 1;
-    if (c->opts->warning) {
-      char msg[512];
-      snprintf(msg, sizeof msg,
-               "t = %.6g: %.2g of the spectral energy is in the top third of the wavenumbers (threshold %g): "
-               "the grid may be too coarse; increase %s%s",
-               t, tail, RESOLUTION_WARN_FRACTION, c->cfg->domain.dim == 2 ? "domain.Nx and domain.Ny" : "domain.N",
-               c->cfg->domain.dealias ? "" : " or set domain.dealias = 2/3");
-      c->opts->warning(c->opts->ctx, msg);
-    }
+    warn(c,
+         "t = %.6g: %.2g of the spectral energy is in the top third of the wavenumbers (threshold %g): "
+         "the grid may be too coarse; increase %s%s",
+         t, tail, RESOLUTION_WARN_FRACTION, c->cfg->domain.dim == 2 ? "domain.Nx and domain.Ny" : "domain.N",
+         c->cfg->domain.dealias ? "" : " or set domain.dealias = 2/3");
   }
   if (c->rf) {
     const double *vout = NULL;
@@ -544,14 +552,10 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
          * refine_tol: a depleted field's time error, which no grid cures. Go on (from the last
          * good state, so no sample is lost), record it (solver_A_min, solver_I_min), say so. */
         c->neg_off = 1;
-        if (c->opts->warning) {
-          char msg[700];
-          snprintf(msg, sizeof msg,
-                   "%.500s on the finest grid (domain.N_max) with the spectral tails below domain.refine_tol: "
-                   "not refining for negative values from here on (lower time.rtol to reduce them)",
-                   c->event_why);
-          c->opts->warning(c->opts->ctx, msg);
-        }
+        warn(c,
+             "%.500s on the finest grid (domain.N_max) with the spectral tails below domain.refine_tol: "
+             "not refining for negative values from here on (lower time.rtol to reduce them)",
+             c->event_why);
         memcpy(s, c->good, step_len(c) * sizeof(double));
         *h = c->h_good;
         t_new = c->t_good;
