@@ -37,7 +37,7 @@ done
 check "[ \"\$(attr '$TMP/ep.h5' Ny_used_max)\" = 64 ] && [ \"\$(attr '$TMP/ep.h5' Nx_used_max)\" = 32 ] && [ \"\$(attr '$TMP/ep.h5' refinements)\" = 2 ]" \
   "(grids: Nx $(attr "$TMP/ep.h5" Nx_used_max), Ny $(attr "$TMP/ep.h5" Ny_used_max), $(attr "$TMP/ep.h5" refinements) refinements)"
 # ... and agrees with the fixed grid it ended on, 32 x 64, and with one twice as fine in y
-# (measured: 1.3e-4; A and I are about 0.4 to 2.6)
+# (measured: 1.3e-4; A ranges over [0.38, 1.85], I over [0.14, 2.65])
 for ny in 64 128; do
   "$AFSIM" run $E --set time.T=0.9 --set domain.refine=off --set domain.Nx=32 --set domain.Ny=$ny \
     --set output.Nx=16 --set output.Ny=16 -o "$TMP/ef$ny.h5" 2>/dev/null

@@ -7,7 +7,9 @@
  * with an agreement, so that a watchdog failure or a stop request on any process stops all
  * of them at the same step. Process 0 does everything else a run does (initial condition,
  * the run file, samples, checkpoints, figures), on the state gathered from the others; the
- * result equals the one-process run to round-off (tests/cli_2d.sh).
+ * result equals the one-process run to round-off (tests/cli_2d.sh). domain.refine = auto
+ * refines and coarsens distributed runs too, with the same decisions on every process
+ * (docs/numerics.md, "Adaptive resolution"; tests/cli_mpirefine.sh).
  *
  * MPI is started only by afsim_mpi_start under mpirun (environment OMPI_COMM_WORLD_SIZE >
  * 1), so plain runs never touch MPI. Limits: 2D only; no --lyapunov; one thread per process;
