@@ -111,7 +111,7 @@ done
 if command -v mpirun >/dev/null 2>&1; then
   MPIRUN="mpirun --oversubscribe -np 2"
   [ "$(id -u)" = 0 ] && MPIRUN="mpirun --oversubscribe --allow-run-as-root -np 2"
-  # the fixed-grid solver (domain.refine = auto does not refine distributed runs yet)
+  # the fixed-grid solver (refinement of distributed runs: cli_mpirefine.sh)
   PAR="$SMALL --set domain.Ny=26 --set init.type=gauss2 --set init.amp=0.2 --set time.T=2 --set domain.refine=off"
   for scheme in etdrk4 adaptive; do
     dt=1e-2; [ $scheme = adaptive ] && dt=1e-3

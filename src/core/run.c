@@ -990,7 +990,8 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
   afsim_error_clear(&run_err);
   /* distributed: the other processes get the options, the grid (a refining run's initial
    * data or checkpoint may be on a finer one) and the state */
-  afsim_status run_rc = dist ? afsim_dist_run_start(dist, &d, h, u, c.nx, c.ny, res->samples, &run_err) : AFSIM_OK;
+  afsim_status run_rc =
+      dist ? afsim_dist_run_start(dist, &d, h, u, c.nx, c.ny, res->samples, c.refine, &run_err) : AFSIM_OK;
   if (run_rc == AFSIM_OK)
     run_rc = c.refine ? integrate_refining(&c, u, &d, &obs, &res->stats, &h, &run_err)
                       : afsim_integrate(dist ? afsim_dist_run_system(dist) : afsim_pde_system(c.pde),

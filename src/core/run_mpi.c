@@ -73,6 +73,7 @@ typedef struct setup_msg {
   double t0, T, dt, every, rtol, atol, h;
   long first_sample_index, step_index0, samples;
   int sample_at_start, nx, ny; /* the grid the run starts on (a refining run: maybe not Nx x Ny) */
+  int refine;                  /* process 0 refines (not: refine = off, or a fixed-grid file resumed) */
 } setup_msg;
 
 typedef struct final_msg {
@@ -282,14 +283,14 @@ const afsim_observer *afsim_dist_run_observer(afsim_dist_run *dr, const afsim_ob
 }
 
 afsim_status afsim_dist_run_start(afsim_dist_run *dr, afsim_driver_opts *d, double h, double *u, int nx, int ny,
-                                  long samples, afsim_error *err) {
+                                  long samples, int refine, afsim_error *err) {
   setup_msg m;
   memset(&m, 0, sizeof m);
   m.status = AFSIM_OK;
   m.t0 = d->t0, m.T = d->T, m.dt = d->dt, m.every = d->every, m.rtol = d->rtol, m.atol = d->atol, m.h = h;
   m.first_sample_index = d->first_sample_index, m.step_index0 = d->step_index0;
   m.sample_at_start = d->sample_at_start;
-  m.nx = nx, m.ny = ny, m.samples = samples;
+  m.nx = nx, m.ny = ny, m.samples = samples, m.refine = refine;
   MPI_Bcast(&m, (int)sizeof m, MPI_BYTE, 0, MPI_COMM_WORLD);
   dr->u_global = u;
   d->stop = &dr->agreed;
@@ -354,7 +355,7 @@ afsim_status afsim_dist_run_worker(afsim_dist_run *dr, const afsim_config *cfg, 
                            .stop = &dr->agreed, .step_index0 = m.step_index0};
     double h = m.h;
     res->samples = m.samples;
-    if (integrate) integrate(ctx, dr, &d, &h, &res->stats, &run_err);
+    if (integrate && m.refine) integrate(ctx, dr, &d, &h, &res->stats, &run_err);
     else afsim_integrate(afsim_pde_system(dr->pde), dr->u, &d, afsim_dist_run_observer(dr, NULL), &res->stats, &h,
                          &run_err);
   }

@@ -27,20 +27,21 @@ typedef afsim_status (*afsim_dist_integrate_fn)(void *ctx, afsim_dist_run *dist,
                                                 double *h, afsim_stats *stats, afsim_error *err);
 
 /* A process other than 0: its part of afsim_simulate; res receives process 0's result (its
- * res->samples, during the integration, the samples taken so far). integrate: NULL for
- * afsim_integrate of the distributed system. Frees dist. */
+ * res->samples, during the integration, the samples taken so far). integrate: NULL, or
+ * when process 0 does not refine, afsim_integrate of the distributed system. Frees dist. */
 afsim_status afsim_dist_run_worker(afsim_dist_run *dist, const afsim_config *cfg, const afsim_run_opts *opts,
                                    afsim_dist_integrate_fn integrate, void *ctx, afsim_run_result *res,
                                    afsim_error *err);
 
 /* Process 0, once the set-up succeeded: share the driver options d (its stop flag is
- * replaced by the agreed one), the step h, the samples taken so far, the grid nx x ny and
+ * replaced by the agreed one), the step h, the samples taken so far, whether it refines
+ * (refine: the others' integrate function of afsim_dist_run_worker runs), the grid nx x ny and
  * the initial global state u on it with the other processes (a refining run may start on a
  * finer grid than Nx x Ny: its initial data or checkpoint). u stays the buffer that
  * receives the gathered state at every sample. An error (the grid could not be made) is
  * the same on every process; the integration is then skipped, the rest goes on. */
 afsim_status afsim_dist_run_start(afsim_dist_run *dist, afsim_driver_opts *d, double h, double *u, int nx, int ny,
-                                  long samples, afsim_error *err);
+                                  long samples, int refine, afsim_error *err);
 
 /* What process 0 integrates after afsim_dist_run_start: the distributed system, the local
  * state, and an observer that gathers the state into u before calling obs on it. */
