@@ -4,7 +4,7 @@
  *   Pe = 13, beta = 1.2       chimera (Fig. 6)              L = 150, N = 512, t in [150, 300]
  *   Pe = 20, beta = 1.2       merging-emerging (Fig. 10)     L = 75, N = 512, 2/3 dealiasing, t in [150, 300]
  *   Pe = 48, beta = 3         chaotic (Figs. 4e-h, 1d)      L = 75, N = 512, 2/3 dealiasing, t in [100, 200]
- *   Pe = 8, beta = 3          decays: lambda_max < 0
+ *   Pe = 8, beta = 3          decays: lambda_max < 0 (domain.refine = auto; the others: off, see main)
  * R = 1, alpha = 0.1, a Gaussian bump at the centre, samples every 0.2. Pe = 20 and 48
  * need dx = L / 512 at L = 75 (the paper's dx at N = 1024) or they blow up; half the
  * paper's L keeps their patterns (docs/analysis.md shows both sizes). */
@@ -75,8 +75,18 @@ static int run_case(const char *name, const char *sets, double tmin, int lyapuno
 }
 
 int main(void) {
-  /* the reference fields are the fixed-grid runs the criteria were set on (domain.refine =
-   * auto would take these cases to N = 2048-8192: minutes each) */
+  /* The reference fields of the four patterns are the fixed-grid runs the criteria were set on
+   * (domain.refine = off). Under domain.refine = auto (measured, afsim run with these settings,
+   * 2 cores shared by about eight sessions; this test's fixed-grid runs took 26, 4, 12 and 36 s
+   * there): Pe = 18 keeps its class (pulsatory, recurrence 0.861, lambda -0.0006) on grids 512,
+   * 1024 (t = 6.5), 2048 (t = 20) in 214 s; Pe = 13 keeps its class and parts (chimera, S_paper
+   * 0.377-0.486, domain >= 0.119 L) on 512, 1024 (t = 35.8), 2048 (t = 77.9) in 113 s; Pe = 20
+   * needs N = 4096 from t = 15.7 and got to t = 98 of 300 in 600 s; Pe = 48 needs 4096 from
+   * t = 1.2 and got to t = 3 of 200 in 370 s. Resolved references would take well over 1300 s
+   * against this test's 80 s; they stay fixed-grid runs (their numbers: docs/analysis.md). The decaying
+   * case is cheap either way and runs at the default (auto): its Gaussian needs N = 512 at t = 0
+   * (the fixed N = 128 has 11 % of its energy in the top third there), coarsened to 256 at t = 21
+   * and 128 at t = 41. */
   const char *common = "R=1 alpha=0.1 output.every=0.2 domain.refine=off";
   char sets[512];
   double lambda = NAN;
@@ -91,7 +101,7 @@ int main(void) {
   CHECK(run_case("Pe=48 beta=3", sets, 100, 1, &lambda) == AFSIM_CLASS_CHAOTIC);
   CHECK(lambda > 0.1);
   /* below the threshold (Pe_c = 11.2): the state decays, the twin trajectory closes in */
-  snprintf(sets, sizeof sets, "%s Pe=8 beta=3 L=150 N=128 T=200", common);
+  snprintf(sets, sizeof sets, "R=1 alpha=0.1 output.every=0.2 Pe=8 beta=3 L=150 N=128 T=200");
   CHECK(run_case("Pe=8 beta=3 (decays)", sets, 100, 1, &lambda) == AFSIM_CLASS_HOMOGENEOUS);
   CHECK(lambda < 0);
   /* the decay rate of the least stable mode, for comparison (docs/analysis.md: the run layer's
