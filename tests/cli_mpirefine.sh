@@ -20,11 +20,11 @@ MPIRUN="mpirun --oversubscribe -np 2"
 same() { local a=$1 b=$2; shift 2; h5diff "${@:1:$#-2}" "$a" "$b" "${@: -2}" >/dev/null 2>&1; }
 
 # --- etdrk4 on a box long in y, 16 x 16: Nx -> 32 for the initial data, then Ny -> 32
-# (t = 0.348) and -> 64 (t = 0.848) during the run. Distributed, stopped at T = 0.5 (one
+# (t = 0.34) and -> 64 (t = 0.84) during the run. Distributed, stopped at T = 0.5 (one
 # refinement done) and resumed to T = 0.9: the one-process run, bit for bit ---
 E="--set domain.dim=2 --set domain.Nx=16 --set domain.Ny=16 --set domain.Lx=4 --set domain.Ly=5 --set model.Pe=80
    --set init.type=gauss2 --set init.amp=0.2 --set output.every=0.1 --set domain.N_max=128
-   --set time.scheme=etdrk4 --set time.dt=2e-3 --quiet"
+   --set time.scheme=etdrk4 --set time.dt=5e-3 --quiet"
 "$AFSIM" run $E --set time.T=0.9 -o "$TMP/es.h5" 2>"$TMP/err"
 check "[ $? -eq 0 ] && [ \"\$(attr '$TMP/es.h5' refinements)\" = 2 ]" "(serial etdrk4: $(cat "$TMP/err"))"
 $MPIRUN "$AFSIM" run $E --set time.T=0.5 -o "$TMP/ep.h5" >"$TMP/out" 2>&1
