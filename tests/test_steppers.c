@@ -22,35 +22,91 @@ static afsim_status logistic_n(void *ctx, double t, const double *u, double *nu,
 
 static double logistic_exact(double r, double u0, double t) { return 1 / (1 + (1 / u0 - 1) * exp(-r * t)); }
 
-static double run_fixed(const afsim_stepper_type *s, double h, double T, double *u_out) {
-  logistic p = {1.0, {20.0, 2.0}};
-  double lin[2] = {-p.lambda[0], -p.lambda[1]};
-  afsim_system sys = {.dim = 2, .lin = lin, .nonlinear = logistic_n, .ctx = &p};
-  double u[2] = {0.1, 0.3};
-  afsim_driver_opts o = {.stepper = s, .t0 = 0, .T = T, .dt = h, .every = T, .rtol = 1e-8, .atol = 1e-12};
-  afsim_stats st;
+/* Every registered scheme, stepped with fixed steps h (adaptive ones too: their solution
+ * weights), on a Bernoulli equation split as a stiff linear part and a nonlinear rest,
+ *   u' = -lambda u + u^2,  u(t) = lambda / (1 + (lambda / u0 - 1) e^{lambda t}),
+ * two components with lambda = 2 and 10. Returns the max error at t = 1. */
+static const double bern_lambda[2] = {2, 10}, bern_u0[2] = {0.5, 1.5};
+
+static afsim_status bernoulli_n(void *ctx, double t, const double *u, double *nu, afsim_error *err) {
+  (void)ctx;
+  (void)t;
+  (void)err;
+  for (int i = 0; i < 2; i++) nu[i] = u[i] * u[i];
+  return AFSIM_OK;
+}
+
+static double bernoulli_exact(int i, double t) {
+  double l = bern_lambda[i];
+  return l / (1 + (l / bern_u0[i] - 1) * exp(l * t));
+}
+
+static double fixed_step_error(const afsim_stepper_type *s, int nsteps) {
+  const double lin[2] = {-bern_lambda[0], -bern_lambda[1]}, h = 1.0 / nsteps;
+  afsim_system sys = {.dim = 2, .lin = lin, .nonlinear = bernoulli_n};
+  void *state;
   afsim_error err;
-  afsim_status rc = afsim_integrate(&sys, u, &o, NULL, &st, NULL, &err);
-  CHECK(rc == AFSIM_OK);
-  double e = fmax(fabs(u[0] - logistic_exact(1, 0.1, T)), fabs(u[1] - logistic_exact(1, 0.3, T)));
-  if (u_out) memcpy(u_out, u, sizeof u);
-  return e;
+  CHECK(s->alloc(&state, s->data, &sys, &err) == AFSIM_OK);
+  double u[2] = {bern_u0[0], bern_u0[1]}, un[2], est[2];
+  for (int n = 0; n < nsteps; n++) {
+    afsim_step_io io = {u, NULL, un, NULL, 0, s->embedded_order > 0 ? est : NULL};
+    CHECK(s->apply(state, s->data, &sys, n * h, h, &io, &err) == AFSIM_OK);
+    memcpy(u, un, sizeof u);
+  }
+  s->free(state);
+  return fmax(fabs(u[0] - bernoulli_exact(0, 1)), fabs(u[1] - bernoulli_exact(1, 1)));
 }
 
-static void check_order(const char *name, double h0, double expect, double tol) {
-  const afsim_stepper_type *s = afsim_stepper_lookup(name);
-  CHECK(s != NULL);
-  if (!s) return;
-  double e1 = run_fixed(s, h0, 2.0, NULL), e2 = run_fixed(s, h0 / 2, 2.0, NULL), e3 = run_fixed(s, h0 / 4, 2.0, NULL);
-  double p1 = log2(e1 / e2), p2 = log2(e2 / e3);
-  printf("%-12s errors %.3e %.3e %.3e  observed orders %.3f %.3f\n", name, e1, e2, e3, p1, p2);
-  CHECK_MSG(fabs(p2 - expect) < tol, "%s: order %.3f, expected %.1f", name, p2, expect);
+/* Least-squares slope of log e against log h, h = 1/8 to 1/512, over at most 4 errors above
+ * round-off (1e-13). */
+static double fitted_order(const afsim_stepper_type *s, int *npoints) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int m = 0;
+  for (int k = 0; k < 7 && m < 4; k++) {
+    int nsteps = 8 << k;
+    double e = fixed_step_error(s, nsteps);
+    if (!(e > 1e-13)) break;
+    double x = log(1.0 / nsteps), y = log(e);
+    sx += x, sy += y, sxx += x * x, sxy += x * y, m++;
+  }
+  *npoints = m;
+  return m >= 2 ? (m * sxy - sx * sy) / (m * sxx - sx * sx) : NAN;
 }
 
+/* The registry: each scheme's measured order is the order it declares. */
 static void test_orders(void) {
-  check_order("imex-euler", 0.01, 1.0, 0.1);
-  check_order("etdrk4", 0.05, 4.0, 0.3);
-  check_order("lawson-rk4", 0.02, 4.0, 0.3);
+  for (int i = 0; i < afsim_stepper_count(); i++) {
+    const afsim_stepper_type *s = afsim_stepper_at(i);
+    int m;
+    double p = fitted_order(s, &m);
+    printf("%-12s declared order %d, measured %.3f (%d step sizes)\n", s->name, s->order, p, m);
+    CHECK_MSG(m >= 3, "%s: fewer than 3 step sizes above round-off", s->name);
+    CHECK_MSG(fabs(p - s->order) < 0.2, "%s: measured order %.3f, declared %d", s->name, p, s->order);
+  }
+}
+
+/* Adaptive schemes: the error estimate of one step shrinks like h^(embedded_order + 1). */
+static void test_embedded_orders(void) {
+  const double lin[2] = {-bern_lambda[0], -bern_lambda[1]};
+  afsim_system sys = {.dim = 2, .lin = lin, .nonlinear = bernoulli_n};
+  for (int i = 0; i < afsim_stepper_count(); i++) {
+    const afsim_stepper_type *s = afsim_stepper_at(i);
+    if (s->embedded_order <= 0) continue;
+    void *state;
+    afsim_error err;
+    CHECK(s->alloc(&state, s->data, &sys, &err) == AFSIM_OK);
+    double e[2];
+    for (int q = 0; q < 2; q++) {
+      double h = 0.01 / (1 << q), u[2] = {bern_u0[0], bern_u0[1]}, un[2], est[2];
+      afsim_step_io io = {u, NULL, un, NULL, 0, est};
+      CHECK(s->apply(state, s->data, &sys, 0, h, &io, &err) == AFSIM_OK);
+      e[q] = fmax(fabs(est[0]), fabs(est[1]));
+    }
+    double p = log2(e[0] / e[1]);
+    printf("%-12s embedded order %d: local error estimate ~ h^%.2f\n", s->name, s->embedded_order, p);
+    CHECK_MSG(fabs(p - (s->embedded_order + 1)) < 0.3, "%s: estimate ~ h^%.2f", s->name, p);
+    s->free(state);
+  }
 }
 
 static void test_phi(void) {
@@ -147,12 +203,12 @@ static void test_dp54_order(void) {
   afsim_system sys = {.dim = 2, .lin = NULL, .nonlinear = harmonic};
   void *state;
   afsim_error err;
-  CHECK(s->alloc(&state, &sys, &err) == AFSIM_OK);
+  CHECK(s->alloc(&state, s->data, &sys, &err) == AFSIM_OK);
   double e[2];
   for (int q = 0; q < 2; q++) {
     double h = 0.1 / (1 << q), u[2] = {1, 0}, un[2], ee[2];
     afsim_step_io io = {u, NULL, un, NULL, 0, ee};
-    CHECK(s->apply(state, &sys, 0, h, &io, &err) == AFSIM_OK);
+    CHECK(s->apply(state, s->data, &sys, 0, h, &io, &err) == AFSIM_OK);
     e[q] = fabs(un[0] - cos(h)) + fabs(un[1] + sin(h));
   }
   /* local error of an order-5 method ~ h^6 */
@@ -206,6 +262,7 @@ int main(void) {
   test_registry();
   test_phi();
   test_orders();
+  test_embedded_orders();
   test_dp54_order();
   test_adaptive();
   test_fixed_step_validation();

@@ -56,11 +56,15 @@ typedef struct afsim_stepper_type {
   int order;               /* order of the solution */
   int embedded_order;      /* order of the error estimate; 0 for fixed-step methods */
   double default_dt;       /* time.dt when the user gives none */
-  afsim_status (*alloc)(void **state, const afsim_system *sys, afsim_error *err);
+  /* The method's coefficients, passed to alloc and apply: one engine serves many tables
+   * (src/time/lawson_rk.c: each scheme is its Butcher table). NULL when unused. */
+  const void *data;
+  /* Make the method's state for sys (work vectors; nothing is allocated by apply). */
+  afsim_status (*alloc)(void **state, const void *data, const afsim_system *sys, afsim_error *err);
   /* One step. Coefficients that depend on h are computed when h changes and cached.
    * On failure io->u_new is unspecified and the caller keeps io->u. */
-  afsim_status (*apply)(void *state, const afsim_system *sys, double t, double h, afsim_step_io *io,
-                        afsim_error *err);
+  afsim_status (*apply)(void *state, const void *data, const afsim_system *sys, double t, double h,
+                        afsim_step_io *io, afsim_error *err);
   void (*free)(void *state);
 } afsim_stepper_type;
 

@@ -1,7 +1,8 @@
-/* The driver: integrate from t0 to T for any stepper, sampling at fixed output times. */
+/* The driver: integrate from t0 to T for any stepper, sampling at fixed output times.
+ * One loop over the output times serves fixed and adaptive schemes; each attempt is one
+ * afsim_evolve_apply (src/time/evolve.c). */
 #include "afsim/driver.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,227 +16,216 @@ static long long whole_steps(double span, double dt) {
   return n;
 }
 
-/* The smallest step allowed at time t: h_min, or 16 ulps of t if larger. */
-#define STEP_FLOOR(h_min, t) fmax((h_min), 16 * DBL_EPSILON * fabs(t))
+/* The output times after t0. Fixed steps count steps (a sample every per_sample steps,
+ * shifted by phase, and at step nsteps = T), so that every output time is a step time
+ * (step_index0 + k) dt exactly; adaptive steps land on origin + k every and on T. */
+typedef struct schedule {
+  int fixed;
+  long long nsteps, per_sample, phase, k; /* fixed: k = step of the last output */
+  double dt;
+  long long step_index0;
+  double origin, every, T;               /* adaptive */
+  long k_out;
+} schedule;
 
-typedef struct work {
-  double *u2, *nu, *nu2, *errv;
-} work;
-
-static void work_free(work *w) {
-  free(w->u2);
-  free(w->nu);
-  free(w->nu2);
-  free(w->errv);
+static afsim_status schedule_fixed(schedule *s, const afsim_driver_opts *o, afsim_error *err) {
+  s->nsteps = whole_steps(o->T - o->t0, o->dt);
+  s->per_sample = whole_steps(o->every, o->dt);
+  /* the steps between sample_origin and t0 (a segment restarted between samples) */
+  if (o->use_sample_origin && o->sample_origin < o->t0 && s->per_sample > 0) {
+    long long since = whole_steps(o->t0 - o->sample_origin, o->dt);
+    s->phase = since < 0 ? 0 : since % s->per_sample;
+  }
+  if (s->nsteps < 0)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "time.T - t0 = %g is not a whole number of steps time.dt = %g",
+                           o->T - o->t0, o->dt);
+  if (s->per_sample <= 0)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "output.every = %g is not a whole number of steps time.dt = %g",
+                           o->every, o->dt);
+  return AFSIM_OK;
 }
 
-static void stats_update(afsim_stats *st, const afsim_system *sys, unsigned long rhs0, double wall0, double t) {
-  st->rhs_evals = sys->rhs_count ? *sys->rhs_count - rhs0 : 0;
-  st->wall_s = afsim_wall_time() - wall0;
-  st->t_end = t;
+static afsim_status schedule_init(schedule *s, const afsim_driver_opts *o, int adaptive, afsim_error *err) {
+  memset(s, 0, sizeof *s);
+  s->fixed = !adaptive;
+  s->dt = o->dt;
+  s->step_index0 = o->step_index0;
+  s->origin = o->t0;
+  s->every = o->every;
+  s->T = o->T;
+  s->k_out = 1;
+  if (s->fixed) return schedule_fixed(s, o, err);
+  if (o->use_sample_origin && o->sample_origin < o->t0) {
+    /* restarted between samples: the next sample is the first origin + k every after t0 */
+    s->origin = o->sample_origin;
+    s->k_out = (long)floor((o->t0 - s->origin) / o->every) + 1;
+    while (s->origin + (double)(s->k_out - 1) * o->every > o->t0) s->k_out--;
+    while (!(s->origin + (double)s->k_out * o->every > o->t0 + 1e-12 * fmax(1.0, fabs(o->t0)))) s->k_out++;
+  }
+  return AFSIM_OK;
 }
 
-static void note_h(afsim_stats *st, double h) {
-  if (st->steps == 1 || h < st->h_min) st->h_min = h;
-  if (st->steps == 1 || h > st->h_max) st->h_max = h;
+/* The next output time after t into *target; 0 when T is reached. */
+static int schedule_next(schedule *s, double t, double *target) {
+  if (s->fixed) {
+    if (s->k >= s->nsteps) return 0;
+    long long k = s->k + s->per_sample - (s->k + s->phase) % s->per_sample;
+    s->k = k < s->nsteps ? k : s->nsteps;
+    *target = (double)(s->step_index0 + s->k) * s->dt;
+    return 1;
+  }
+  if (!(t < s->T)) return 0;
+  *target = s->origin + (double)s->k_out++ * s->every;
+  if (*target > s->T - 1e-12 * fmax(1.0, fabs(s->T))) *target = s->T;
+  return 1;
+}
+
+/* What the loop keeps between attempts. */
+typedef struct loop {
+  const afsim_system *sys;
+  afsim_evolve *ev;
+  const afsim_driver_opts *o;
+  const afsim_observer *obs;
+  afsim_stats st;
+  unsigned long rhs0;
+  double wall0, last_progress;
+  long sample_index;
+  unsigned long attempts;
+  int adaptive;
+  double *h_inout;
+} loop;
+
+static void stats_update(loop *l) {
+  l->st.rhs_evals = l->sys->rhs_count ? *l->sys->rhs_count - l->rhs0 : 0;
+  l->st.wall_s = afsim_wall_time() - l->wall0;
+  l->st.t_end = afsim_evolve_time(l->ev);
+  l->st.h_next = afsim_evolve_step_size(l->ev);
+}
+
+static void count_attempt(afsim_stats *st, const afsim_attempt *at) {
+  if (at->rejected) st->rejected++;
+  if (!at->accepted) return;
+  st->steps++;
+  if (st->steps == 1 || at->h < st->h_min) st->h_min = at->h;
+  if (st->steps == 1 || at->h > st->h_max) st->h_max = at->h;
+}
+
+static afsim_status take_sample(loop *l, afsim_error *err) {
+  afsim_status rc = AFSIM_OK;
+  if (l->obs && l->obs->sample) {
+    stats_update(l);
+    const afsim_evolve *ev = l->ev;
+    rc = l->obs->sample(l->obs->ctx, afsim_evolve_time(ev), l->sample_index, afsim_evolve_state(ev), &l->st, err);
+  }
+  l->sample_index++;
+  return rc;
+}
+
+/* After an accepted step: the step observer, then the sample if the step landed on one. */
+static afsim_status after_step(loop *l, int landed, afsim_error *err) {
+  const afsim_observer *obs = l->obs;
+  if (obs && obs->step) {
+    stats_update(l);
+    afsim_status rc = obs->step(obs->ctx, afsim_evolve_time(l->ev), afsim_evolve_state(l->ev), landed, &l->st, err);
+    if (rc != AFSIM_OK) {
+      if (l->adaptive && l->h_inout) *l->h_inout = afsim_evolve_step_size(l->ev);
+      return rc;
+    }
+  }
+  return landed ? take_sample(l, err) : AFSIM_OK;
+}
+
+/* The stop flag, and the progress callback about every 0.2 s (the clock read every
+ * attempt of an adaptive scheme, every 64 steps of a fixed one). */
+static afsim_status after_attempt(loop *l) {
+  if (l->o->stop && *l->o->stop) return AFSIM_INTERRUPTED;
+  l->attempts++;
+  if (l->obs && l->obs->progress && (l->adaptive || (l->attempts & 63) == 0)) {
+    double now = afsim_wall_time();
+    if (now - l->last_progress > 0.2) {
+      l->last_progress = now;
+      stats_update(l);
+      l->obs->progress(l->obs->ctx, afsim_evolve_time(l->ev), l->o->T, &l->st);
+    }
+  }
+  return AFSIM_OK;
+}
+
+/* The one loop: to every output time in turn, attempt by attempt. */
+static afsim_status run_loop(loop *l, schedule *s, afsim_error *err) {
+  afsim_status rc;
+  if (l->o->sample_at_start && l->obs && l->obs->sample) {
+    if ((rc = take_sample(l, err)) != AFSIM_OK) return rc;
+  } else {
+    l->sample_index++;
+  }
+  double target;
+  while (schedule_next(s, afsim_evolve_time(l->ev), &target)) {
+    afsim_attempt at = {0, 0, 0, 0};
+    while (!at.landed) {
+      rc = afsim_evolve_apply(l->ev, l->sys, target, &at, err);
+      count_attempt(&l->st, &at);
+      if (rc != AFSIM_OK) return rc;
+      if (at.accepted && (rc = after_step(l, at.landed, err)) != AFSIM_OK) return rc;
+      if ((rc = after_attempt(l)) != AFSIM_OK) return rc;
+    }
+  }
+  if (l->adaptive && l->h_inout) *l->h_inout = afsim_evolve_step_size(l->ev);
+  return AFSIM_OK;
+}
+
+static afsim_status check_opts(const afsim_evolve *ev, const afsim_system *sys, const afsim_driver_opts *o,
+                               afsim_error *err) {
+  if (!(o->T >= o->t0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "final time %g is before the start %g", o->T, o->t0);
+  if (!(o->every > 0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "output interval must be > 0");
+  if (!(o->dt > 0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "time step must be > 0");
+  if (o->stepper && o->stepper != afsim_evolve_type(ev))
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "driver: the integrator was made for scheme %s, not %s",
+                           afsim_evolve_type(ev)->name, o->stepper->name);
+  if (sys->dim != afsim_evolve_dim(ev))
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "driver: the integrator was made for %zu unknowns, not %zu",
+                           afsim_evolve_dim(ev), sys->dim);
+  return AFSIM_OK;
+}
+
+afsim_status afsim_integrate_evolve(afsim_evolve *ev, const afsim_system *sys, double *u,
+                                    const afsim_driver_opts *o, const afsim_observer *obs, afsim_stats *stats,
+                                    double *h_inout, afsim_error *err) {
+  loop l = {.sys = sys, .ev = ev, .o = o, .obs = obs, .sample_index = o->first_sample_index, .h_inout = h_inout};
+  l.adaptive = afsim_evolve_type(ev)->embedded_order > 0;
+  schedule s;
+  afsim_status rc = check_opts(ev, sys, o, err);
+  if (rc == AFSIM_OK) rc = schedule_init(&s, o, l.adaptive, err);
+  if (rc != AFSIM_OK) {
+    if (stats) memset(stats, 0, sizeof *stats);
+    return rc;
+  }
+  /* collapse threshold: 1e-12 of the run's span, but the span counted at most 1e3 (a run
+   * to T = 1e12 must not demand steps of 1), and at least 16 ulps of t (evolve.c) */
+  double h_min = o->h_min > 0 ? o->h_min : 1e-12 * fmin(fmax(o->T - o->t0, 1.0), 1e3);
+  afsim_evolve_set_control(ev, o->rtol, o->atol, h_min);
+  /* the first step: *h_inout, else the handle's own (a handle used before), else dt */
+  double h = !l.adaptive ? o->dt : (h_inout && *h_inout > 0) ? *h_inout
+                                 : afsim_evolve_step_size(ev) > 0 ? afsim_evolve_step_size(ev) : o->dt;
+  afsim_evolve_set_state(ev, o->t0, u, h, o->step_index0);
+  l.rhs0 = sys->rhs_count ? *sys->rhs_count : 0;
+  l.wall0 = l.last_progress = afsim_wall_time();
+  rc = run_loop(&l, &s, err);
+  memcpy(u, afsim_evolve_state(ev), sys->dim * sizeof(double));
+  stats_update(&l);
+  if (stats) *stats = l.st;
+  return rc;
 }
 
 afsim_status afsim_integrate(const afsim_system *sys, double *u, const afsim_driver_opts *o,
                              const afsim_observer *obs, afsim_stats *stats, double *h_inout, afsim_error *err) {
-  const afsim_stepper_type *type = o->stepper;
-  afsim_stats st;
-  memset(&st, 0, sizeof st);
-  if (!(o->T >= o->t0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "final time %g is before the start %g", o->T, o->t0);
-  if (!(o->every > 0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "output interval must be > 0");
-  if (!(o->dt > 0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "time step must be > 0");
-  int adaptive = type->embedded_order > 0;
-  long long nsteps = 0, per_sample = 0, phase = 0;
-  if (!adaptive) {
-    nsteps = whole_steps(o->T - o->t0, o->dt);
-    per_sample = whole_steps(o->every, o->dt);
-    /* the steps between sample_origin and t0 (a segment restarted between samples) */
-    if (o->use_sample_origin && o->sample_origin < o->t0 && per_sample > 0) {
-      long long since = whole_steps(o->t0 - o->sample_origin, o->dt);
-      phase = since < 0 ? 0 : since % per_sample;
-    }
-    if (nsteps < 0)
-      return afsim_error_set(err, AFSIM_ERR_INPUT, "time.T - t0 = %g is not a whole number of steps time.dt = %g",
-                             o->T - o->t0, o->dt);
-    if (per_sample <= 0)
-      return afsim_error_set(err, AFSIM_ERR_INPUT, "output.every = %g is not a whole number of steps time.dt = %g",
-                             o->every, o->dt);
-  }
-  const size_t n = sys->dim;
-  work w = {malloc(n * sizeof(double)), malloc(n * sizeof(double)), malloc(n * sizeof(double)),
-            adaptive ? malloc(n * sizeof(double)) : NULL};
-  void *state = NULL;
-  afsim_status rc = AFSIM_OK;
-  if (!w.u2 || !w.nu || !w.nu2 || (adaptive && !w.errv)) {
-    work_free(&w);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "driver: out of memory");
-  }
-  if ((rc = type->alloc(&state, sys, err)) != AFSIM_OK) {
-    work_free(&w);
+  afsim_evolve *ev;
+  afsim_status rc = afsim_evolve_alloc(&ev, o->stepper, sys, err);
+  if (rc != AFSIM_OK) {
+    if (stats) memset(stats, 0, sizeof *stats);
     return rc;
   }
-  const unsigned long rhs0 = sys->rhs_count ? *sys->rhs_count : 0;
-  const double wall0 = afsim_wall_time();
-  double last_progress = wall0;
-  double *cur = u, *next = w.u2, *nu = w.nu, *nu_next = w.nu2;
-  int nu_valid = 0;
-  long sample_index = o->first_sample_index;
-  double t = o->t0;
-
-  st.h_next = (adaptive && h_inout && *h_inout > 0) ? *h_inout : o->dt;
-  if (o->sample_at_start && obs && obs->sample) {
-    stats_update(&st, sys, rhs0, wall0, t);
-    if ((rc = obs->sample(obs->ctx, t, sample_index, cur, &st, err)) != AFSIM_OK) goto done;
-  }
-  sample_index++;
-
-  if (!adaptive) {
-    for (long long k = 1; k <= nsteps; k++) {
-      afsim_step_io io = {cur, nu_valid ? nu : NULL, next, nu_next, 0, NULL};
-      rc = type->apply(state, sys, t, o->dt, &io, err);
-      if (rc != AFSIM_OK) goto done;
-      double *tmp = cur; cur = next; next = tmp;
-      tmp = nu; nu = nu_next; nu_next = tmp;
-      nu_valid = io.nu_new_valid;
-      t = (double)(o->step_index0 + k) * o->dt; /* no accumulated round-off in t */
-      st.steps++;
-      note_h(&st, o->dt);
-      int sampling = (k + phase) % per_sample == 0 || k == nsteps;
-      if (obs && obs->step) {
-        stats_update(&st, sys, rhs0, wall0, t);
-        if ((rc = obs->step(obs->ctx, t, cur, sampling, &st, err)) != AFSIM_OK) goto done;
-      }
-      if (sampling) {
-        st.h_next = o->dt;
-        if (obs && obs->sample) {
-          stats_update(&st, sys, rhs0, wall0, t);
-          if ((rc = obs->sample(obs->ctx, t, sample_index, cur, &st, err)) != AFSIM_OK) goto done;
-        }
-        sample_index++;
-      }
-      if (o->stop && *o->stop) { rc = AFSIM_INTERRUPTED; goto done; }
-      if (obs && obs->progress && (k & 63) == 0) {
-        double now = afsim_wall_time();
-        if (now - last_progress > 0.2) {
-          last_progress = now;
-          stats_update(&st, sys, rhs0, wall0, t);
-          obs->progress(obs->ctx, t, o->T, &st);
-        }
-      }
-    }
-  } else {
-    double h = (h_inout && *h_inout > 0) ? *h_inout : o->dt;
-    /* collapse threshold: 1e-12 of the run's span, but the span counted at most 1e3 (a
-     * run to T = 1e12 must not demand steps of 1), and at least 16 ulps of t (a smaller
-     * step would not advance t; STEP_FLOOR) */
-    double h_min = o->h_min > 0 ? o->h_min : 1e-12 * fmin(fmax(o->T - o->t0, 1.0), 1e3);
-    double err_prev = 0;
-    long k_out = 1;
-    double origin = o->t0;
-    if (o->use_sample_origin && o->sample_origin < o->t0) {
-      /* restarted between samples: the next sample is the first origin + k every after t0 */
-      origin = o->sample_origin;
-      k_out = (long)floor((o->t0 - origin) / o->every) + 1;
-      while (origin + (double)(k_out - 1) * o->every > o->t0) k_out--;
-      while (!(origin + (double)k_out * o->every > o->t0 + 1e-12 * fmax(1.0, fabs(o->t0)))) k_out++;
-    }
-    while (t < o->T) {
-      double target = origin + (double)k_out * o->every;
-      if (target > o->T - 1e-12 * fmax(1.0, fabs(o->T))) target = o->T;
-      double span = target - t;
-      int landing = 0;
-      double h_try = h;
-      if (h_try >= span * (1 - 1e-10) || t + 1.05 * h_try > target) {
-        if (h_try > span) h_try = span;
-        else if (h_try < span) h_try = span < 2 * h_try ? 0.5 * span : h_try;
-        landing = h_try == span;
-      }
-      afsim_step_io io = {cur, nu_valid ? nu : NULL, next, nu_next, 0, w.errv};
-      afsim_error step_err;
-      afsim_status s1 = type->apply(state, sys, t, h_try, &io, &step_err);
-      double en;
-      if (s1 == AFSIM_ERR_RUN) en = INFINITY; /* outside the model's domain: retry smaller */
-      else if (s1 != AFSIM_OK) { *err = step_err; rc = s1; goto done; }
-      else if (!sys->allreduce_sum) en = afsim_error_norm(n, w.errv, cur, next, o->rtol, o->atol);
-      else {
-        double sums[2] = {afsim_error_sumsq(n, w.errv, cur, next, o->rtol, o->atol), (double)n};
-        if ((rc = sys->allreduce_sum(sys->ctx, sums, 2)) != AFSIM_OK) goto done;
-        en = sqrt(sums[0] / sums[1]);
-        if (!isfinite(en)) en = INFINITY;
-      }
-      if (en <= 1) {
-        double *tmp = cur; cur = next; next = tmp;
-        tmp = nu; nu = nu_next; nu_next = tmp;
-        nu_valid = io.nu_new_valid;
-        t = landing ? target : t + h_try;
-        st.steps++;
-        note_h(&st, h_try);
-        double h_next = afsim_control_next_h(h_try, en, err_prev, type->embedded_order, 1);
-        if (!(landing && h_try < h)) h = h_next;
-        else if (h_next > h) h = h_next;
-        err_prev = fmax(en, 1e-4);
-        /* a run whose accepted steps collapse (a stiff runaway held at the explicit
-         * stability limit) fails like one whose rejected steps do */
-        if (!landing && h_try < STEP_FLOOR(h_min, t)) {
-          afsim_error_set(err, AFSIM_ERR_RUN, "t = %.6g: accepted step size %.3g is below the minimum %.3g", t, h_try,
-                          STEP_FLOOR(h_min, t));
-          rc = AFSIM_ERR_RUN;
-          goto done;
-        }
-        if (obs && obs->step) {
-          stats_update(&st, sys, rhs0, wall0, t);
-          st.h_next = h;
-          if ((rc = obs->step(obs->ctx, t, cur, landing, &st, err)) != AFSIM_OK) {
-            if (h_inout) *h_inout = h;
-            goto done;
-          }
-        }
-        if (landing) {
-          st.h_next = h;
-          if (obs && obs->sample) {
-            stats_update(&st, sys, rhs0, wall0, t);
-            if ((rc = obs->sample(obs->ctx, t, sample_index, cur, &st, err)) != AFSIM_OK) goto done;
-          }
-          sample_index++;
-          k_out++;
-        }
-      } else {
-        st.rejected++;
-        h = afsim_control_next_h(h_try, en, err_prev, type->embedded_order, 0);
-        if (h < STEP_FLOOR(h_min, t)) {
-          if (s1 == AFSIM_ERR_RUN) {
-            *err = step_err;
-            afsim_error_set(err, AFSIM_ERR_RUN, "%s (even with step %.3g)", step_err.msg, h_try);
-          } else {
-            afsim_error_set(err, AFSIM_ERR_RUN, "t = %.6g: step size %.3g fell below the minimum %.3g", t, h, STEP_FLOOR(h_min, t));
-          }
-          rc = AFSIM_ERR_RUN;
-          goto done;
-        }
-      }
-      if (o->stop && *o->stop) { rc = AFSIM_INTERRUPTED; goto done; }
-      if (obs && obs->progress) {
-        double now = afsim_wall_time();
-        if (now - last_progress > 0.2) {
-          last_progress = now;
-          stats_update(&st, sys, rhs0, wall0, t);
-          st.h_next = h;
-          obs->progress(obs->ctx, t, o->T, &st);
-        }
-      }
-    }
-    if (h_inout) *h_inout = h;
-  }
-
-done:
-  if (cur != u) memcpy(u, cur, n * sizeof(double));
-  stats_update(&st, sys, rhs0, wall0, t);
-  if (stats) *stats = st;
-  type->free(state);
-  work_free(&w);
+  rc = afsim_integrate_evolve(ev, sys, u, o, obs, stats, h_inout, err);
+  afsim_evolve_free(ev);
   return rc;
 }

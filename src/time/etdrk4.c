@@ -21,7 +21,8 @@ static void etd_free(void *state) {
   free(s);
 }
 
-static afsim_status etd_alloc(void **state, const afsim_system *sys, afsim_error *err) {
+static afsim_status etd_alloc(void **state, const void *data, const afsim_system *sys, afsim_error *err) {
+  (void)data;
   etd_state *s = calloc(1, sizeof *s);
   if (!s) return afsim_error_set(err, AFSIM_ERR_NOMEM, "etdrk4: out of memory");
   s->dim = sys->dim;
@@ -52,8 +53,9 @@ static void etd_coefficients(etd_state *s, const afsim_system *sys, double h) {
   s->h = h;
 }
 
-static afsim_status etd_apply(void *state, const afsim_system *sys, double t, double h, afsim_step_io *io,
-                              afsim_error *err) {
+static afsim_status etd_apply(void *state, const void *data, const afsim_system *sys, double t, double h,
+                              afsim_step_io *io, afsim_error *err) {
+  (void)data;
   etd_state *s = state;
   afsim_status st;
   if (h != s->h) etd_coefficients(s, sys, h);

@@ -12,7 +12,8 @@ typedef struct {
   double *nu;    /* N(t, u) when the caller does not pass it */
 } imex_state;
 
-static afsim_status imex_alloc(void **state, const afsim_system *sys, afsim_error *err) {
+static afsim_status imex_alloc(void **state, const void *data, const afsim_system *sys, afsim_error *err) {
+  (void)data;
   imex_state *s = calloc(1, sizeof *s);
   if (s) {
     s->dim = sys->dim;
@@ -27,8 +28,9 @@ static afsim_status imex_alloc(void **state, const afsim_system *sys, afsim_erro
   return AFSIM_OK;
 }
 
-static afsim_status imex_apply(void *state, const afsim_system *sys, double t, double h, afsim_step_io *io,
-                               afsim_error *err) {
+static afsim_status imex_apply(void *state, const void *data, const afsim_system *sys, double t, double h,
+                               afsim_step_io *io, afsim_error *err) {
+  (void)data;
   imex_state *s = state;
   if (h != s->h) {
     for (size_t i = 0; i < s->dim; i++) s->inv[i] = 1 / (1 - h * (sys->lin ? sys->lin[i] : 0));

@@ -60,7 +60,6 @@ typedef struct exp_cache {
 } exp_cache;
 
 typedef struct lawson_state {
-  const rk_table *tab;
   int embedded;
   size_t dim;
   int ndist;
@@ -91,12 +90,18 @@ static void lawson_free(void *state) {
   free(s);
 }
 
-static afsim_status lawson_alloc_table(void **state, const afsim_system *sys, const rk_table *tab, int embedded,
-                                       afsim_error *err) {
+/* Embedded weights present: the table gives an error estimate. */
+static int has_embedded(const rk_table *tab) {
+  for (int j = 0; j < tab->s; j++)
+    if (tab->bhat[j] != 0) return 1;
+  return 0;
+}
+
+static afsim_status lawson_alloc(void **state, const void *data, const afsim_system *sys, afsim_error *err) {
+  const rk_table *tab = data;
   lawson_state *s = calloc(1, sizeof *s);
   if (!s) return afsim_error_set(err, AFSIM_ERR_NOMEM, "lawson: out of memory");
-  s->tab = tab;
-  s->embedded = embedded;
+  s->embedded = has_embedded(tab);
   s->dim = sys->dim;
   /* the exponents the table needs: rows 0..s-1 are stages, row s is the solution */
   for (int i = 0; i <= tab->s; i++) {
@@ -118,13 +123,6 @@ static afsim_status lawson_alloc_table(void **state, const afsim_system *sys, co
   }
   *state = s;
   return AFSIM_OK;
-}
-
-static afsim_status dp54_alloc(void **state, const afsim_system *sys, afsim_error *err) {
-  return lawson_alloc_table(state, sys, &dp54, 1, err);
-}
-static afsim_status rk4_alloc(void **state, const afsim_system *sys, afsim_error *err) {
-  return lawson_alloc_table(state, sys, &rk4, 0, err);
 }
 
 /* E(d) for every distinct exponent at step h (NULL when L = 0). */
@@ -175,10 +173,10 @@ static void combine(const lawson_state *s, const double *E, int iu, const int *i
   }
 }
 
-static afsim_status lawson_apply(void *state, const afsim_system *sys, double t, double h, afsim_step_io *io,
-                                 afsim_error *err) {
+static afsim_status lawson_apply(void *state, const void *data, const afsim_system *sys, double t, double h,
+                                 afsim_step_io *io, afsim_error *err) {
   lawson_state *s = state;
-  const rk_table *tab = s->tab;
+  const rk_table *tab = data;
   const double *E = exponentials(s, sys, h);
   afsim_status st;
   if (io->nu) memcpy(s->K[0], io->nu, s->dim * sizeof(double));
@@ -212,7 +210,8 @@ const afsim_stepper_type afsim_stepper_lawson_dp54 = {
     .order = 5,
     .embedded_order = 4,
     .default_dt = 1e-3,
-    .alloc = dp54_alloc,
+    .data = &dp54,
+    .alloc = lawson_alloc,
     .apply = lawson_apply,
     .free = lawson_free,
 };
@@ -224,7 +223,8 @@ const afsim_stepper_type afsim_stepper_lawson_rk4 = {
     .order = 4,
     .embedded_order = 0,
     .default_dt = 1e-2,
-    .alloc = rk4_alloc,
+    .data = &rk4,
+    .alloc = lawson_alloc,
     .apply = lawson_apply,
     .free = lawson_free,
 };
