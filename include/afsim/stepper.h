@@ -73,6 +73,7 @@ extern const afsim_stepper_type afsim_stepper_imex_euler;  /* "imex-euler" */
 extern const afsim_stepper_type afsim_stepper_etdrk4;      /* "etdrk4" */
 extern const afsim_stepper_type afsim_stepper_lawson_dp54; /* "adaptive" */
 extern const afsim_stepper_type afsim_stepper_lawson_rk4;  /* "lawson-rk4": classical RK4 on the integrating-factor form */
+extern const afsim_stepper_type afsim_stepper_lawson_bs32; /* "lawson-bs32": Bogacki-Shampine 3(2), adaptive */
 
 /* Look up a method by name (also accepts aliases listed in --help); NULL if unknown. */
 const afsim_stepper_type *afsim_stepper_lookup(const char *name);

@@ -44,6 +44,16 @@ static const rk_table dp54 = {
     .fsal = 1,
 };
 
+/* Bogacki & Shampine, Appl. Math. Lett. 2 (1989) 321: RK3(2), FSAL. */
+static const rk_table bs32 = {
+    .s = 4,
+    .c = {0, 1.0 / 2, 3.0 / 4, 1},
+    .a = {{0}, {1.0 / 2}, {0, 3.0 / 4}, {2.0 / 9, 1.0 / 3, 4.0 / 9}},
+    .b = {2.0 / 9, 1.0 / 3, 4.0 / 9, 0},
+    .bhat = {7.0 / 24, 1.0 / 4, 1.0 / 3, 1.0 / 8},
+    .fsal = 1,
+};
+
 /* The classical fourth-order Runge-Kutta method (Kutta 1901). */
 static const rk_table rk4 = {
     .s = 4,
@@ -224,6 +234,19 @@ const afsim_stepper_type afsim_stepper_lawson_rk4 = {
     .embedded_order = 0,
     .default_dt = 1e-2,
     .data = &rk4,
+    .alloc = lawson_alloc,
+    .apply = lawson_apply,
+    .free = lawson_free,
+};
+
+const afsim_stepper_type afsim_stepper_lawson_bs32 = {
+    .name = "lawson-bs32",
+    .summary = "Lawson (integrating-factor) Bogacki-Shampine 3(2): error-controlled dt, 3 evaluations a step",
+    .reference = "Lawson, SIAM J. Numer. Anal. 4 (1967) 372; Bogacki & Shampine, Appl. Math. Lett. 2 (1989) 321",
+    .order = 3,
+    .embedded_order = 2,
+    .default_dt = 1e-3,
+    .data = &bs32,
     .alloc = lawson_alloc,
     .apply = lawson_apply,
     .free = lawson_free,

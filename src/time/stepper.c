@@ -10,6 +10,7 @@ static const afsim_stepper_type *const registry[] = {
     &afsim_stepper_etdrk4,
     &afsim_stepper_lawson_dp54,
     &afsim_stepper_lawson_rk4,
+    &afsim_stepper_lawson_bs32,
 };
 
 static const struct { const char *alias, *name; } aliases[] = {
