@@ -84,6 +84,7 @@ typedef struct run_ctx {
   afsim_lyapunov_acc lyap;
   const afsim_stepper_type *stepper;
   afsim_system twin_sys;
+  afsim_evolve *twin_ev; /* the twin's integrator: made once per grid, kept between samples */
   unsigned long twin_rhs;
   double t_prev;
   int have_prev;
@@ -118,12 +119,58 @@ static afsim_status write_checkpoint(run_ctx *c, double t, long sample_index, co
   return afsim_runfile_checkpoint(c->rf, &ck, err);
 }
 
+/* The twin's integrator for the current grid (c->twin_sys): made at the start and again
+ * when the grid changes, so that the samples in between reuse its exponentials and step. */
+static afsim_status make_twin_integrator(run_ctx *c, afsim_error *err) {
+  afsim_evolve_free(c->twin_ev);
+  c->twin_ev = NULL;
+  return afsim_evolve_alloc(&c->twin_ev, c->stepper, &c->twin_sys, err);
+}
+
+/* The twin's buffers, accumulator and integrator (--lyapunov); freed by free_twin. */
+static afsim_status start_twin(run_ctx *c, afsim_error *err) {
+  c->twin = malloc(c->len_max * sizeof(double));
+  c->twin_mask = malloc(c->len_max * sizeof(double));
+  if (!c->twin || !c->twin_mask) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  afsim_lyapunov_start(&c->lyap, c->opts->lyapunov_d0 > 0 ? c->opts->lyapunov_d0 : 1e-8);
+  afsim_pde_neutral_mask(c->pde, c->twin_mask); /* keep the twin off the conserved mean of I */
+  c->twin_sys = *afsim_pde_system(c->pde);
+  c->twin_sys.rhs_count = &c->twin_rhs; /* the run's statistics count the main trajectory only */
+  return make_twin_integrator(c, err);
+}
+
+static void free_twin(run_ctx *c) {
+  free(c->twin);
+  free(c->twin_mask);
+  afsim_evolve_free(c->twin_ev);
+}
+
+/* The twin from one sample to the next, continuing with the step size and controller
+ * memory of the previous interval (its state was renormalised: N is evaluated afresh). */
 static afsim_status advance_twin(run_ctx *c, double t0, double t1, afsim_error *err) {
   afsim_driver_opts o = {.stepper = c->stepper, .t0 = t0, .T = t1, .dt = c->cfg->time.dt,
                          .every = t1 - t0, .rtol = c->cfg->time.rtol, .atol = c->cfg->time.atol,
                          .step_index0 = llround(t0 / c->cfg->time.dt)};
   afsim_stats st;
-  return afsim_integrate(&c->twin_sys, c->twin, &o, NULL, &st, NULL, err);
+  return afsim_integrate_evolve(c->twin_ev, &c->twin_sys, c->twin, &o, NULL, &st, NULL, err);
+}
+
+/* At a sample: the twin to t, its separation measured and renormalised (the first sample
+ * places it at distance d0). */
+static afsim_status twin_on_sample(run_ctx *c, double t, const double *u, afsim_error *err) {
+  if (c->have_prev && t > c->t_prev) {
+    if (advance_twin(c, c->t_prev, t, err) != AFSIM_OK) {
+      afsim_error e = *err;
+      return afsim_error_set(err, AFSIM_ERR_RUN, "Lyapunov twin trajectory: %s", e.msg);
+    }
+    int accumulate = c->t_prev >= c->opts->lyapunov_transient;
+    afsim_lyapunov_renormalize_masked(&c->lyap, c->len, u, c->twin_mask, c->twin, t - c->t_prev, accumulate);
+  } else if (!c->have_prev) {
+    afsim_lyapunov_perturb_masked(&c->lyap, c->len, u, c->twin_mask, c->twin);
+  }
+  c->t_prev = t;
+  c->have_prev = 1;
+  return AFSIM_OK;
 }
 
 static afsim_status on_sample(void *ctx, double t, long sample_index, const double *u, const afsim_stats *st,
@@ -193,20 +240,7 @@ static afsim_status on_sample(void *ctx, double t, long sample_index, const doub
   if (c->opts->on_sample &&
       (rc = c->opts->on_sample(c->opts->sample_ctx, t, c->Ao, c->Io, c->np_out, err)) != AFSIM_OK)
     return rc;
-  if (c->twin) {
-    if (c->have_prev && t > c->t_prev) {
-      if ((rc = advance_twin(c, c->t_prev, t, err)) != AFSIM_OK) {
-        afsim_error e = *err;
-        return afsim_error_set(err, AFSIM_ERR_RUN, "Lyapunov twin trajectory: %s", e.msg);
-      }
-      int accumulate = c->t_prev >= c->opts->lyapunov_transient;
-      afsim_lyapunov_renormalize_masked(&c->lyap, c->len, u, c->twin_mask, c->twin, t - c->t_prev, accumulate);
-    } else if (!c->have_prev) {
-      afsim_lyapunov_perturb_masked(&c->lyap, c->len, u, c->twin_mask, c->twin);
-    }
-    c->t_prev = t;
-    c->have_prev = 1;
-  }
+  if (c->twin && (rc = twin_on_sample(c, t, u, err)) != AFSIM_OK) return rc;
   c->res->samples = sample_index + 1;
   memcpy(c->u_last, u, c->len * sizeof(double));
   c->nx_last = c->nx;
@@ -395,6 +429,7 @@ static afsim_status switch_grid(run_ctx *c, const double *src, int nx, int ny, d
     afsim_pde_neutral_mask(to, c->twin_mask);
     c->twin_sys = *afsim_pde_system(to);
     c->twin_sys.rhs_count = &c->twin_rhs;
+    if ((rc = make_twin_integrator(c, err)) != AFSIM_OK) return rc;
   }
   c->pde = to;
   c->nx = nx;
@@ -850,18 +885,7 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
     if (rc == AFSIM_OK) rc = record_grid(&c, d.t0, err);
     if (rc != AFSIM_OK) goto out;
   }
-  if (opts->lyapunov) {
-    c.twin = malloc(c.len_max * sizeof(double));
-    c.twin_mask = malloc(c.len_max * sizeof(double));
-    if (!c.twin || !c.twin_mask) {
-      rc = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-      goto out;
-    }
-    afsim_lyapunov_start(&c.lyap, opts->lyapunov_d0 > 0 ? opts->lyapunov_d0 : 1e-8);
-    afsim_pde_neutral_mask(c.pde, c.twin_mask); /* keep the twin off the conserved mean of I */
-    c.twin_sys = *afsim_pde_system(c.pde);
-    c.twin_sys.rhs_count = &c.twin_rhs; /* the run's statistics count the main trajectory only */
-  }
+  if (opts->lyapunov && (rc = start_twin(&c, err)) != AFSIM_OK) goto out;
   c.last_ckpt_wall = afsim_wall_time();
   afsim_observer obs = {.ctx = &c, .sample = on_sample, .progress = on_progress};
   afsim_error run_err;
@@ -948,8 +972,7 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
 out:
   afsim_dist_run_finish(dist, rc, err, res); /* the other processes' result */
   if (c.rf) afsim_runfile_discard(c.rf);
-  free(c.twin);
-  free(c.twin_mask);
+  free_twin(&c);
   free(c.vel);
   free(c.velo);
   free(c.u_last);
