@@ -1,6 +1,6 @@
 /* afsim/config.h - every parameter of a run, read from INI files and --set overrides.
  *
- * One table (src/core/config.c) lists every key: its section, name, type, default,
+ * One table (src/base/config.c) lists every key: its section, name, type, default,
  * allowed range and a one-line description. Parsing, `--set`, validation, the resolved
  * INI text stored in output files, the HDF5 attributes and `--help` all walk that table,
  * so adding a parameter is one line there plus a field here.
