@@ -77,7 +77,7 @@ static void test_validation(void) {
   expect_bad("model.stress=cubic", "saturating or linear");
   expect_bad("domain.dealias=1/2", "none or 2/3");
   expect_bad("time.scheme=euler", "unknown scheme");
-  expect_bad("init.type=wave", "init.type");
+  expect_bad("init.type=wave", "init.type = 'wave': must be gauss, gauss2, mode, random or file");
   expect_bad("model.nope=1", "unknown key 'nope'");
   expect_bad("physics.Pe=1", "unknown section 'physics'");
   expect_bad("bogus=1", "unknown key 'bogus'");
@@ -149,7 +149,7 @@ static void test_effect(void) {
   expect_bad("model.eps=1", "model.eps has no effect");
   expect_bad("output.movie=m", "output.movie");
   expect_bad("fftw.threads=2", "serial");
-  expect_bad("init.seed=3", "init.type = random");
+  expect_bad("init.seed=3", "read by init.type = gauss2,random");
   expect_bad("init.n=3", "init.type = mode");
   expect_bad("init.file=x.h5", "init.file has no effect");
   afsim_config c;

@@ -3,8 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "afsim/init.h"
 #include "afsim/pde.h"
-#include "afsim/run.h"
 #include "testutil.h"
 
 static void test_rng(void) {
@@ -99,7 +99,65 @@ static void test_random(void) {
   afsim_pde_free(pde);
 }
 
+/* The registry: unique names, every key it names is an init.* key of the config table, and
+ * the config table refuses exactly the init.* keys that the chosen type does not read. */
+static void test_registry(void) {
+  CHECK(afsim_init_count() >= 5 && afsim_init_at(afsim_init_count()) == NULL && afsim_init_name(afsim_init_count()) == NULL);
+  CHECK(afsim_init_lookup("nope") == NULL && afsim_init_lookup(NULL) == NULL);
+  for (int t = 0; t < afsim_init_count(); t++) {
+    const afsim_init_type *ty = afsim_init_at(t);
+    CHECK(ty->name && ty->summary && ty->keys && ty->fill && afsim_init_lookup(ty->name) == ty);
+    CHECK(strcmp(afsim_init_name(t), ty->name) == 0);
+    for (int u = 0; u < t; u++) CHECK(strcmp(afsim_init_at(u)->name, ty->name) != 0);
+    for (int i = 0; i < afsim_config_key_count(); i++) {
+      const afsim_key_info *k = afsim_config_key(i);
+      if (strcmp(k->section, "init") != 0 || strcmp(k->name, "type") == 0 || strcmp(k->name, "amp") == 0) continue;
+      afsim_config cfg;
+      afsim_config_defaults(&cfg);
+      afsim_error err;
+      char set[96];
+      snprintf(set, sizeof set, "init.type=%s", ty->name);
+      CHECK(afsim_config_set(&cfg, set, &err) == AFSIM_OK);
+      CHECK(afsim_config_set(&cfg, "domain.dim=2", &err) == AFSIM_OK); /* gauss2 is 2D only */
+      if (strcmp(ty->name, "file") == 0) CHECK(afsim_config_set(&cfg, "init.file=x.h5", &err) == AFSIM_OK);
+      char value[64];
+      snprintf(value, sizeof value, "init.%s=%s", k->name, strcmp(k->name, "file") == 0 ? "x.h5" : "1");
+      CHECK_MSG(afsim_config_set(&cfg, value, &err) == AFSIM_OK, "%s", err.msg);
+      afsim_status st = afsim_config_finalize(&cfg, &err);
+      int refused = st != AFSIM_OK && strstr(err.msg, "has no effect with init.type") != NULL;
+      int reads = afsim_init_reads(ty, k->name);
+      CHECK_MSG(refused == !reads, "init.type = %s, init.%s: %s", ty->name, k->name, st == AFSIM_OK ? "accepted" : err.msg);
+    }
+  }
+  /* the key list is matched whole: "x0" is read by gauss, "x" is not */
+  CHECK(afsim_init_reads(afsim_init_lookup("gauss"), "x0") && !afsim_init_reads(afsim_init_lookup("gauss"), "x"));
+}
+
+/* gauss2 with both sites given: the sum of two bumps (periodic distance), independent of the seed. */
+static void test_gauss2(void) {
+  const char *g[] = {"domain.dim=2", "domain.Nx=32", "domain.Ny=16", "domain.Lx=8", "domain.Ly=4", "init.type=gauss2",
+                     "init.x0=1", "init.y0=1", "init.x1=7", "init.y1=3", "init.amp=0.3"};
+  afsim_config cfg;
+  afsim_pde *pde = make(&cfg, g, 11);
+  double *A, *Iv;
+  fields(&cfg, pde, &A, &Iv);
+  const double *x = afsim_pde_x(pde), *y = afsim_pde_y(pde);
+  double e = 0;
+  for (size_t j = 0; j < afsim_pde_npoints(pde); j++) {
+    double d0x = fmin(fabs(x[j] - 1), 8 - fabs(x[j] - 1)), d0y = fmin(fabs(y[j] - 1), 4 - fabs(y[j] - 1));
+    double d1x = fmin(fabs(x[j] - 7), 8 - fabs(x[j] - 7)), d1y = fmin(fabs(y[j] - 3), 4 - fabs(y[j] - 3));
+    double want = 1 + 0.3 * exp(-(d0x * d0x + d0y * d0y)) + 0.3 * exp(-(d1x * d1x + d1y * d1y));
+    e = fmax(e, fabs(A[j] - want) + fabs(Iv[j] - 1));
+  }
+  CHECK(e < 1e-12);
+  free(A);
+  free(Iv);
+  afsim_pde_free(pde);
+}
+
 int main(void) {
+  test_registry();
+  test_gauss2();
   test_rng();
   test_gauss_and_mode();
   test_random();

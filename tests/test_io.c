@@ -13,6 +13,7 @@
 
 #include "afsim/config.h"
 #include "afsim/io.h"
+#include "afsim/plot.h"
 #include "afsim/run.h"
 #include "testutil.h"
 

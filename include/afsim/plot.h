@@ -130,6 +130,11 @@ void afsim_figure_text(afsim_figure *fig, double x, double y, const char *text);
 /* A shared colour bar for a row of image panels (drawn at the right of the figure). */
 void afsim_figure_colorbar(afsim_figure *fig, double zmin, double zmax, afsim_colormap cmap, const char *label);
 
+/* Draw the kymograph of a run file (A over x horizontally and t vertically, grey from
+ * black at the smallest A to white at the largest, with the colour bar); in 2D, the section
+ * at the run's output.section_y. src/io/kymograph.c. */
+afsim_status afsim_plot_kymograph(const char *run_file, const char *png, afsim_error *err);
+
 #ifdef __cplusplus
 }
 #endif

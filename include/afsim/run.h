@@ -9,6 +9,7 @@
 
 #include "afsim/config.h"
 #include "afsim/driver.h"
+#include "afsim/init.h"
 #include "afsim/pde.h"
 
 #ifdef __cplusplus
@@ -64,19 +65,6 @@ typedef struct afsim_run_result {
  * "interrupted"), or AFSIM_ERR_INPUT / AFSIM_ERR_IO (nothing written). */
 afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts, afsim_run_result *res,
                             afsim_error *err);
-
-/* Fill the spectral state u of pde with cfg's initial condition (init.type). */
-afsim_status afsim_initial_condition(const afsim_config *cfg, afsim_pde *pde, double *u, afsim_error *err);
-
-/* Portable random numbers (xoshiro256**, seeded by splitmix64): identical on every
- * machine. afsim_rng_uniform gives doubles in [0, 1). */
-typedef struct afsim_rng { unsigned long long s[4]; } afsim_rng;
-void afsim_rng_seed(afsim_rng *r, unsigned long long seed);
-double afsim_rng_uniform(afsim_rng *r);
-
-/* Draw the kymograph of a run file (A over x horizontally and t vertically, grey from
- * black at the smallest A to white at the largest, with the colour bar). In 2D, the section at cfg output.section_y. */
-afsim_status afsim_plot_kymograph(const char *run_file, const char *png, afsim_error *err);
 
 #ifdef __cplusplus
 }

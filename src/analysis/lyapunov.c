@@ -4,7 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "afsim/run.h"
+#include "afsim/rng.h"
 
 /* The fixed seed of the perturbation direction: every run perturbs the same way. */
 #define PERTURB_SEED 0x6c79617075ULL

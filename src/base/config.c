@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "afsim/init.h"
 #include "afsim/stepper.h"
 
 /* Range rule of a numeric key. */
@@ -512,6 +513,17 @@ static afsim_status check_range(const afsim_config *cfg, int i, afsim_error *err
   return AFSIM_OK;
 }
 
+/* The names name(0), name(1), ... as "a, b or c" in buf. */
+static void choice_list(const char *(*name)(int), char *buf, size_t len) {
+  int n = 0;
+  while (name(n)) n++;
+  buf[0] = '\0';
+  for (int i = 0; i < n; i++) {
+    size_t used = strlen(buf);
+    snprintf(buf + used, len - used, "%s%s", i == 0 ? "" : i == n - 1 ? " or " : ", ", name(i));
+  }
+}
+
 static int one_of(const char *s, const char *const *list) {
   for (; *list; list++)
     if (strcmp(s, *list) == 0) return 1;
@@ -564,24 +576,19 @@ static afsim_status check_effect(const afsim_config *cfg, const afsim_stepper_ty
                                control[q], stepper->name);
     }
   }
-  static const struct {
-    const char *name;
-    const char *types; /* the init.type values that read it, comma-separated */
-  } init_keys[] = {
-    {"x0", "gauss,gauss2"}, {"y0", "gauss,gauss2"}, {"width", "gauss,gauss2"}, {"x1", "gauss2"}, {"y1", "gauss2"},
-    {"n", "mode"},          {"m", "mode"},          {"file", "file"},          {"time", "file"},
-    {"seed", "random,gauss2"},
-  };
-  for (size_t q = 0; q < sizeof init_keys / sizeof init_keys[0]; q++) {
-    int i = key_index("init", init_keys[q].name);
-    if (i < 0 || cfg->is_set[i] != 1) continue;
-    char list[64];
-    snprintf(list, sizeof list, ",%s,", init_keys[q].types);
-    char me[AFSIM_NAME_LEN + 2];
-    snprintf(me, sizeof me, ",%s,", cfg->init.type);
-    if (strstr(list, me)) continue;
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "init.%s has no effect with init.type = %s: it is read by init.type = %s",
-                           init_keys[q].name, cfg->init.type, init_keys[q].types);
+  /* an init.* key that the chosen initial condition does not read (afsim/init.h) */
+  const afsim_init_type *type = afsim_init_lookup(cfg->init.type);
+  for (int i = 0; i < NKEYS; i++) {
+    if (strcmp(keys[i].info.section, "init") != 0 || cfg->is_set[i] != 1 || afsim_init_reads(type, keys[i].info.name))
+      continue;
+    char readers[128] = "";
+    for (int t = 0; t < afsim_init_count(); t++)
+      if (afsim_init_reads(afsim_init_at(t), keys[i].info.name))
+        snprintf(readers + strlen(readers), sizeof readers - strlen(readers), "%s%s", readers[0] ? "," : "",
+                 afsim_init_at(t)->name);
+    if (readers[0])
+      return afsim_error_set(err, AFSIM_ERR_INPUT, "init.%s has no effect with init.type = %s: it is read by init.type = %s",
+                             keys[i].info.name, cfg->init.type, readers);
   }
   return AFSIM_OK;
 }
@@ -626,14 +633,13 @@ afsim_status afsim_config_finalize(afsim_config *cfg, afsim_error *err) {
   if (!cfg->is_set[key_index("output", "section_y")]) cfg->output.section_y = cfg->domain.dim == 2 ? 0.5 * cfg->domain.Ly : 0;
   for (int i = 0; i < NKEYS; i++)
     if ((st = check_range(cfg, i, err)) != AFSIM_OK) return st;
-  static const char *const init_types[] = {"gauss", "gauss2", "mode", "random", "file", NULL};
-  if (!one_of(cfg->init.type, init_types))
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "init.type = '%s': must be gauss, gauss2, mode, random or file",
-                           cfg->init.type);
-  if (strcmp(cfg->init.type, "file") == 0 && cfg->init.file[0] == '\0')
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "init.type = file needs init.file (an afsim HDF5 run)");
-  if (strcmp(cfg->init.type, "gauss2") == 0 && cfg->domain.dim != 2)
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "init.type = gauss2 is for domain.dim = 2");
+  const afsim_init_type *init = afsim_init_lookup(cfg->init.type);
+  if (!init) {
+    char names[256];
+    choice_list(afsim_init_name, names, sizeof names);
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "init.type = '%s': must be %s", cfg->init.type, names);
+  }
+  if (init->check && (st = init->check(cfg, err)) != AFSIM_OK) return st;
   static const char *const planners[] = {"estimate", "measure", "patient", NULL};
   if (!one_of(cfg->fftw.planner, planners))
     return afsim_error_set(err, AFSIM_ERR_INPUT, "fftw.planner = '%s': must be estimate, measure or patient",
@@ -644,9 +650,6 @@ afsim_status afsim_config_finalize(afsim_config *cfg, afsim_error *err) {
   unsigned fields;
   if ((st = afsim_output_fields(cfg->output.fields, cfg->domain.dim, &fields, err)) != AFSIM_OK) return st;
   if ((st = finalize_refine(cfg, err)) != AFSIM_OK) return st;
-  int nmax = cfg->domain.dim == 2 ? cfg->domain.Nx / 2 : cfg->domain.N / 2;
-  if (strcmp(cfg->init.type, "mode") == 0 && cfg->init.n > nmax)
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "init.n = %d: must be <= N/2 = %d", cfg->init.n, nmax);
   return check_effect(cfg, stepper, err);
 }
 

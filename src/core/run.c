@@ -9,6 +9,7 @@
 #include "afsim/io.h"
 #include "afsim/lyapunov.h"
 #include "afsim/run_stats.h"
+#include "afsim/plot.h"
 #include "afsim/preflight.h"
 #include "core/run_mpi.h"
 

@@ -1,4 +1,4 @@
-/* The kymograph of a run file (include/afsim/run.h): A over x (horizontal) and t
+/* The kymograph of a run file (include/afsim/plot.h): A over x (horizontal) and t
  * (vertical), grey from black (smallest A) to white (largest A), the scale shown (the paper's
  * fixed 0-2 saturates at A_max ~ 3). Long runs
  * are decimated in time to at most KYMO_MAX_ROWS rows, read with a strided selection
@@ -11,7 +11,7 @@
 
 #include "afsim/io.h"
 #include "afsim/plot.h"
-#include "afsim/run.h"
+#include "afsim/config.h"
 
 #define KYMO_MAX_ROWS 2000
 #define KYMO_BLOCK_ROWS 256 /* rows per read */
