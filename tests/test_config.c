@@ -7,6 +7,9 @@
 #include <unistd.h>
 
 #include "afsim/config.h"
+#include "afsim/init.h"
+#include "afsim/spectral.h"
+#include "afsim/stepper.h"
 #include "testutil.h"
 
 static void write_file(const char *path, const char *text) {
@@ -76,7 +79,7 @@ static void test_validation(void) {
   expect_bad("domain.N=12.5", "not an integer");
   expect_bad("model.stress=cubic", "saturating or linear");
   expect_bad("domain.dealias=1/2", "none or 2/3");
-  expect_bad("time.scheme=euler", "unknown scheme");
+  expect_bad("time.scheme=euler", "time.scheme = 'euler': must be imex-euler, etdrk4, adaptive or lawson-rk4");
   expect_bad("init.type=wave", "init.type = 'wave': must be gauss, gauss2, mode, random or file");
   expect_bad("model.nope=1", "unknown key 'nope'");
   expect_bad("physics.Pe=1", "unknown section 'physics'");
@@ -233,7 +236,94 @@ static void test_lookup(void) {
   free(help);
 }
 
+/* The names of a choice key, from its registry: each is accepted and reads back as given,
+ * and a bad value's error lists them all (the lists built here from the registries). */
+static void check_choice(const char *key, const char *const *names, int n) {
+  afsim_error err;
+  int i = afsim_config_find_key(key, &err);
+  CHECK(i >= 0 && afsim_config_key(i)->type == AFSIM_KEY_CHOICE && afsim_config_key(i)->choice);
+  char list[512] = "";
+  for (int q = 0; q < n; q++) {
+    afsim_config c;
+    afsim_config_defaults(&c);
+    CHECK_MSG(afsim_config_set_value(&c, key, names[q], &err) == AFSIM_OK, "%s = %s: %s", key, names[q], err.msg);
+    char text[64];
+    afsim_config_value_text(&c, i, text, sizeof text);
+    CHECK_MSG(strcmp(text, names[q]) == 0, "%s = %s reads back as %s", key, names[q], text);
+    snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", q == 0 ? "" : q == n - 1 ? " or " : ", ", names[q]);
+  }
+  afsim_config c;
+  afsim_config_defaults(&c);
+  char want[600];
+  snprintf(want, sizeof want, "%s = 'bogus': must be %s", key, list);
+  CHECK_MSG(afsim_config_set_value(&c, key, "bogus", &err) == AFSIM_ERR_INPUT && strcmp(err.msg, want) == 0, "%s: %s", key,
+            err.msg);
+  /* written into the structure directly, a bad text choice is refused by finalize */
+  if (!afsim_config_key(i)->choice->stored_as_index) {
+    afsim_config_defaults(&c);
+    char *field = NULL;
+    if (strcmp(key, "time.scheme") == 0) field = c.time.scheme;
+    if (strcmp(key, "init.type") == 0) field = c.init.type;
+    if (field) {
+      snprintf(field, AFSIM_NAME_LEN, "bogus");
+      CHECK(afsim_config_finalize(&c, &err) == AFSIM_ERR_INPUT && strcmp(err.msg, want) == 0);
+    }
+  }
+}
+
+static void test_choices(void) {
+  const char *schemes[16], *inits[16], *planners[8];
+  int ns = 0, ni = 0, np = 0;
+  for (; afsim_stepper_at(ns); ns++) schemes[ns] = afsim_stepper_at(ns)->name;
+  for (; afsim_init_at(ni); ni++) inits[ni] = afsim_init_at(ni)->name;
+  for (; afsim_spectral_planner_name(np); np++) planners[np] = afsim_spectral_planner_name(np);
+  CHECK(ns >= 4 && ni >= 5 && np == 3);
+  check_choice("time.scheme", schemes, ns);
+  check_choice("init.type", inits, ni);
+  check_choice("fftw.planner", planners, np);
+  const char *stress[] = {"saturating", "linear"}, *dealias[] = {"none", "2/3"}, *refine[] = {"auto", "off"};
+  check_choice("model.stress", stress, 2);
+  check_choice("domain.dealias", dealias, 2);
+  check_choice("domain.refine", refine, 2);
+  /* every registered scheme, lawson-rk4 among them, is a value; aliases too */
+  afsim_config c;
+  afsim_error err;
+  afsim_config_defaults(&c);
+  CHECK(afsim_config_set(&c, "time.scheme=lawson-rk4", &err) == AFSIM_OK && afsim_config_finalize(&c, &err) == AFSIM_OK);
+  CHECK(afsim_config_set(&c, "time.scheme = lawson-dp54 ", &err) == AFSIM_OK && strcmp(c.time.scheme, "lawson-dp54") == 0);
+  CHECK(afsim_config_set(&c, "domain.dealias=0", &err) == AFSIM_OK && c.domain.dealias == 0);
+  CHECK(afsim_config_set(&c, "domain.dealias= 2/3", &err) == AFSIM_OK && c.domain.dealias == 1);
+  CHECK(afsim_config_set(&c, "model.stress=linear", &err) == AFSIM_OK && c.model.stress == AFSIM_STRESS_LINEAR);
+  CHECK(afsim_config_value_double(&c, afsim_config_find_key("model.stress", NULL)) == 1);
+  CHECK(isnan(afsim_config_value_double(&c, afsim_config_find_key("time.scheme", NULL))));
+  /* --help lists the names from the registries */
+  char *help = afsim_config_help_text();
+  CHECK(help && strstr(help, "imex-euler | etdrk4 | adaptive | lawson-rk4") &&
+        strstr(help, "initial condition: gauss | gauss2 | mode | random | file") &&
+        strstr(help, "stress function: saturating | linear"));
+  free(help);
+}
+
+/* The keys that may change on --resume: the table's resumable column. */
+static void test_resumable(void) {
+  const char *want[] = {"time.T", "output.file", "output.png", "output.snapshots", "output.movie", "output.max_size",
+                        "fftw.planner", "fftw.wisdom", "fftw.threads"};
+  int count = 0;
+  for (int i = 0; i < afsim_config_key_count(); i++) {
+    const afsim_key_info *k = afsim_config_key(i);
+    char name[96];
+    snprintf(name, sizeof name, "%s.%s", k->section, k->name);
+    int listed = 0;
+    for (size_t q = 0; q < sizeof want / sizeof want[0]; q++) listed |= strcmp(name, want[q]) == 0;
+    CHECK_MSG(!!k->resumable == listed, "%s resumable = %d", name, k->resumable);
+    count += k->resumable != 0;
+  }
+  CHECK(count == 9);
+}
+
 int main(void) {
+  test_choices();
+  test_resumable();
   test_defaults();
   test_effect();
   test_mistakes();

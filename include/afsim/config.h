@@ -111,9 +111,19 @@ typedef enum afsim_key_type {
   AFSIM_KEY_INT,
   AFSIM_KEY_LONG,
   AFSIM_KEY_STRING,
-  AFSIM_KEY_STRESS,  /* "saturating" | "linear" */
-  AFSIM_KEY_DEALIAS  /* "none" | "2/3" */
+  AFSIM_KEY_CHOICE  /* one of a list of names (afsim_key_info.choice) */
 } afsim_key_type;
+
+/* The allowed values of a choice key (time.scheme, init.type, model.stress, ...). The names
+ * come from the registry that owns them (the steppers' of afsim/stepper.h, the initial
+ * conditions' of afsim/init.h, ...), so a new entry there is a new allowed value here, in
+ * parsing, in the error that lists the names and in --help. */
+typedef struct afsim_choice {
+  const char *(*name)(int i);                 /* the i-th name, NULL past the last */
+  const char *(*alias)(const char *value);    /* the name another spelling stands for, or NULL (may be NULL) */
+  int stored_as_index;                        /* 1: the field is an int, the index of the name (model.stress,
+                                                 domain.dealias); 0: the text as given */
+} afsim_choice;
 
 /* Description of one key (read-only view of the table). */
 typedef struct afsim_key_info {
@@ -121,8 +131,20 @@ typedef struct afsim_key_info {
   const char *name;
   afsim_key_type type;
   const char *default_text; /* as shown by --help ("3 A0" for derived defaults) */
-  const char *help;         /* one line: meaning and allowed values */
+  const char *help;         /* one line: meaning and allowed values (a choice: without the names) */
+  const afsim_choice *choice; /* AFSIM_KEY_CHOICE: the allowed names; else NULL */
+  int resumable;            /* 1: may differ from the stored run when it is resumed (afsim run --resume) */
 } afsim_key_info;
+
+/* Index of value among the names of a choice (aliases resolved; surrounding blanks
+ * ignored); -1 if it is none of them. */
+int afsim_choice_index(const afsim_choice *choice, const char *value);
+
+/* The names of a choice as "a, b or c" (sep NULL) or joined by sep (e.g. " | "), in buf. */
+void afsim_choice_list(const afsim_choice *choice, const char *sep, char *buf, size_t len);
+
+/* The help line of key i: its help text, and for a choice ": " and its names joined by " | ". */
+void afsim_config_key_help(int i, char *buf, size_t len);
 
 /* Fill cfg with the defaults (nothing marked as set). */
 void afsim_config_defaults(afsim_config *cfg);

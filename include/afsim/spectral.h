@@ -108,6 +108,10 @@ void afsim_spectral_dealloc(void *p);
  * AFSIM_PLAN_* value; AFSIM_PLAN_ESTIMATE if unknown (the config layer validates names). */
 unsigned afsim_spectral_planner_flags(const char *name);
 
+/* Name of planner i (the AFSIM_PLAN_* value i), NULL past the last: the allowed values of
+ * fftw.planner. */
+const char *afsim_spectral_planner_name(int i);
+
 /* The FFTW planner flags of an AFSIM_PLAN_* value. */
 unsigned afsim_spectral_fftw_flags(unsigned planner);
 

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "afsim/init.h"
+#include "afsim/spectral.h"
 #include "afsim/stepper.h"
 
 /* Range rule of a numeric key. */
@@ -25,67 +26,97 @@ typedef struct key_def {
 } key_def;
 
 #define F(member) offsetof(afsim_config, member), sizeof(((afsim_config *)0)->member)
+#define RESUMABLE 1 /* may change on --resume: the names of outputs, time.T, how transforms are planned */
+
+/* ---- the choices: their names come from the registries that own them ---- */
+static const char *stress_name(int i) { /* afsim_stress_kind order */
+  static const char *const n[] = {"saturating", "linear"};
+  return i >= 0 && i < 2 ? n[i] : NULL;
+}
+static const char *dealias_name(int i) { /* afsim_domain_params.dealias: 0 none, 1 the 2/3 rule */
+  static const char *const n[] = {"none", "2/3"};
+  return i >= 0 && i < 2 ? n[i] : NULL;
+}
+static const char *dealias_alias(const char *v) { return strcmp(v, "0") == 0 ? "none" : NULL; }
+static const char *refine_name(int i) {
+  static const char *const n[] = {"auto", "off"};
+  return i >= 0 && i < 2 ? n[i] : NULL;
+}
+static const char *scheme_name(int i) {
+  const afsim_stepper_type *s = afsim_stepper_at(i);
+  return s ? s->name : NULL;
+}
+static const char *scheme_alias(const char *v) {
+  const afsim_stepper_type *s = afsim_stepper_lookup(v);
+  return s ? s->name : NULL;
+}
+static const afsim_choice stress_choice = {stress_name, NULL, 1};
+static const afsim_choice dealias_choice = {dealias_name, dealias_alias, 1};
+static const afsim_choice refine_choice = {refine_name, NULL, 0};
+static const afsim_choice scheme_choice = {scheme_name, scheme_alias, 0};
+static const afsim_choice init_choice = {afsim_init_name, NULL, 0};
+static const afsim_choice planner_choice = {afsim_spectral_planner_name, NULL, 0};
 
 static const key_def keys[] = {
   /* [model] paper Eqs. (7)-(9); defaults: Fig. 1b (Pe = 18, R = 1, beta = 3, alpha = 0.1) */
-  {{"model", "Pe", AFSIM_KEY_DOUBLE, "18", "Peclet number (active stress / diffusion)"}, F(model.Pe), R_ANY},
-  {{"model", "R", AFSIM_KEY_DOUBLE, "1", "scaled logistic growth rate, >= 0"}, F(model.R), R_NONNEG},
-  {{"model", "alpha", AFSIM_KEY_DOUBLE, "0.1", "diffusivity ratio D_I/D_A, > 0"}, F(model.alpha), R_POS},
-  {{"model", "beta", AFSIM_KEY_DOUBLE, "3", "asymmetry of stress regulation"}, F(model.beta), R_ANY},
-  {{"model", "A0", AFSIM_KEY_DOUBLE, "1", "homogeneous A, > 0"}, F(model.A0), R_POS},
-  {{"model", "I0", AFSIM_KEY_DOUBLE, "1", "homogeneous I, > 0"}, F(model.I0), R_POS},
-  {{"model", "AS", AFSIM_KEY_DOUBLE, "3 A0", "saturation of A in f, > 0"}, F(model.AS), R_POS},
-  {{"model", "IS", AFSIM_KEY_DOUBLE, "3 I0", "saturation of I in f, > 0"}, F(model.IS), R_POS},
-  {{"model", "eps", AFSIM_KEY_DOUBLE, "3", "2D: bulk/shear viscosity eta_v/eta, >= 0"}, F(model.eps), R_NONNEG},
-  {{"model", "stress", AFSIM_KEY_STRESS, "saturating", "stress function: saturating | linear"}, F(model.stress), R_ANY},
+  {{"model", "Pe", AFSIM_KEY_DOUBLE, "18", "Peclet number (active stress / diffusion)", NULL, 0}, F(model.Pe), R_ANY},
+  {{"model", "R", AFSIM_KEY_DOUBLE, "1", "scaled logistic growth rate, >= 0", NULL, 0}, F(model.R), R_NONNEG},
+  {{"model", "alpha", AFSIM_KEY_DOUBLE, "0.1", "diffusivity ratio D_I/D_A, > 0", NULL, 0}, F(model.alpha), R_POS},
+  {{"model", "beta", AFSIM_KEY_DOUBLE, "3", "asymmetry of stress regulation", NULL, 0}, F(model.beta), R_ANY},
+  {{"model", "A0", AFSIM_KEY_DOUBLE, "1", "homogeneous A, > 0", NULL, 0}, F(model.A0), R_POS},
+  {{"model", "I0", AFSIM_KEY_DOUBLE, "1", "homogeneous I, > 0", NULL, 0}, F(model.I0), R_POS},
+  {{"model", "AS", AFSIM_KEY_DOUBLE, "3 A0", "saturation of A in f, > 0", NULL, 0}, F(model.AS), R_POS},
+  {{"model", "IS", AFSIM_KEY_DOUBLE, "3 I0", "saturation of I in f, > 0", NULL, 0}, F(model.IS), R_POS},
+  {{"model", "eps", AFSIM_KEY_DOUBLE, "3", "2D: bulk/shear viscosity eta_v/eta, >= 0", NULL, 0}, F(model.eps), R_NONNEG},
+  {{"model", "stress", AFSIM_KEY_CHOICE, "saturating", "stress function", &stress_choice, 0}, F(model.stress), R_ANY},
   /* [domain] */
-  {{"domain", "dim", AFSIM_KEY_INT, "1", "dimension: 1 or 2"}, F(domain.dim), R_DIM},
-  {{"domain", "L", AFSIM_KEY_DOUBLE, "150", "1D period length, > 0"}, F(domain.L), R_POS},
-  {{"domain", "N", AFSIM_KEY_INT, "512", "1D grid points, even, >= 8"}, F(domain.N), R_EVEN8},
-  {{"domain", "Lx", AFSIM_KEY_DOUBLE, "5", "2D period in x, > 0"}, F(domain.Lx), R_POS},
-  {{"domain", "Ly", AFSIM_KEY_DOUBLE, "5", "2D period in y, > 0"}, F(domain.Ly), R_POS},
-  {{"domain", "Nx", AFSIM_KEY_INT, "128", "2D grid points in x, even, >= 8"}, F(domain.Nx), R_EVEN8},
-  {{"domain", "Ny", AFSIM_KEY_INT, "128", "2D grid points in y, even, >= 8"}, F(domain.Ny), R_EVEN8},
-  {{"domain", "dealias", AFSIM_KEY_DEALIAS, "none", "dealiasing of products: none | 2/3"}, F(domain.dealias), R_ANY},
-  {{"domain", "refine", AFSIM_KEY_STRING, "auto", "adaptive grid: auto (refine/coarsen as the field needs) | off (fixed grid)"}, F(domain.refine), R_ANY},
-  {{"domain", "refine_tol", AFSIM_KEY_DOUBLE, "1e-6", "refine when the spectral tail of A or I exceeds this, > 0"}, F(domain.refine_tol), R_POS},
-  {{"domain", "N_max", AFSIM_KEY_INT, "0: 16 N (1D), 4 Nx, 4 Ny (2D)", "refine: largest grid per direction (grids are N times powers of 2)"}, F(domain.N_max), R_NONNEG},
+  {{"domain", "dim", AFSIM_KEY_INT, "1", "dimension: 1 or 2", NULL, 0}, F(domain.dim), R_DIM},
+  {{"domain", "L", AFSIM_KEY_DOUBLE, "150", "1D period length, > 0", NULL, 0}, F(domain.L), R_POS},
+  {{"domain", "N", AFSIM_KEY_INT, "512", "1D grid points, even, >= 8", NULL, 0}, F(domain.N), R_EVEN8},
+  {{"domain", "Lx", AFSIM_KEY_DOUBLE, "5", "2D period in x, > 0", NULL, 0}, F(domain.Lx), R_POS},
+  {{"domain", "Ly", AFSIM_KEY_DOUBLE, "5", "2D period in y, > 0", NULL, 0}, F(domain.Ly), R_POS},
+  {{"domain", "Nx", AFSIM_KEY_INT, "128", "2D grid points in x, even, >= 8", NULL, 0}, F(domain.Nx), R_EVEN8},
+  {{"domain", "Ny", AFSIM_KEY_INT, "128", "2D grid points in y, even, >= 8", NULL, 0}, F(domain.Ny), R_EVEN8},
+  {{"domain", "dealias", AFSIM_KEY_CHOICE, "none", "dealiasing of products", &dealias_choice, 0}, F(domain.dealias), R_ANY},
+  {{"domain", "refine", AFSIM_KEY_CHOICE, "auto", "adaptive grid (auto follows the field, off keeps it fixed)", &refine_choice, 0}, F(domain.refine), R_ANY},
+  {{"domain", "refine_tol", AFSIM_KEY_DOUBLE, "1e-6", "refine when the spectral tail of A or I exceeds this, > 0", NULL, 0}, F(domain.refine_tol), R_POS},
+  {{"domain", "N_max", AFSIM_KEY_INT, "0: 16 N (1D), 4 Nx, 4 Ny (2D)", "refine: largest grid per direction (grids are N times powers of 2)", NULL, 0}, F(domain.N_max), R_NONNEG},
   /* [time] */
-  {{"time", "T", AFSIM_KEY_DOUBLE, "200", "final time, >= 0"}, F(time.T), R_NONNEG},
-  {{"time", "dt", AFSIM_KEY_DOUBLE, "1e-4 (imex-euler), 1e-2 (etdrk4), 1e-3 (adaptive: first guess)", "time step, > 0"}, F(time.dt), R_POS},
-  {{"time", "scheme", AFSIM_KEY_STRING, "adaptive", "time-stepper (see `afsim --help`)"}, F(time.scheme), R_ANY},
-  {{"time", "rtol", AFSIM_KEY_DOUBLE, "1e-6", "adaptive: relative tolerance, > 0"}, F(time.rtol), R_POS},
-  {{"time", "atol", AFSIM_KEY_DOUBLE, "1e-9", "adaptive: absolute tolerance, >= 0"}, F(time.atol), R_NONNEG},
+  {{"time", "T", AFSIM_KEY_DOUBLE, "200", "final time, >= 0", NULL, RESUMABLE}, F(time.T), R_NONNEG},
+  {{"time", "dt", AFSIM_KEY_DOUBLE, "1e-4 (imex-euler), 1e-2 (etdrk4), 1e-3 (adaptive: first guess)", "time step, > 0", NULL, 0}, F(time.dt), R_POS},
+  {{"time", "scheme", AFSIM_KEY_CHOICE, "adaptive", "time-stepper", &scheme_choice, 0}, F(time.scheme), R_ANY},
+  {{"time", "rtol", AFSIM_KEY_DOUBLE, "1e-6", "adaptive: relative tolerance, > 0", NULL, 0}, F(time.rtol), R_POS},
+  {{"time", "atol", AFSIM_KEY_DOUBLE, "1e-9", "adaptive: absolute tolerance, >= 0", NULL, 0}, F(time.atol), R_NONNEG},
   /* [init] */
-  {{"init", "type", AFSIM_KEY_STRING, "gauss", "initial condition: gauss | gauss2 | mode | random | file"}, F(init.type), R_ANY},
-  {{"init", "amp", AFSIM_KEY_DOUBLE, "0.01", "perturbation amplitude, >= 0"}, F(init.amp), R_NONNEG},
-  {{"init", "x0", AFSIM_KEY_DOUBLE, "centre", "bump centre x"}, F(init.x0), R_ANY},
-  {{"init", "y0", AFSIM_KEY_DOUBLE, "centre", "2D: bump centre y"}, F(init.y0), R_ANY},
-  {{"init", "x1", AFSIM_KEY_DOUBLE, "random", "2D gauss2: second bump x"}, F(init.x1), R_ANY},
-  {{"init", "y1", AFSIM_KEY_DOUBLE, "random", "2D gauss2: second bump y"}, F(init.y1), R_ANY},
-  {{"init", "width", AFSIM_KEY_DOUBLE, "1", "bump width, > 0"}, F(init.width), R_POS},
-  {{"init", "n", AFSIM_KEY_INT, "1", "mode number in x, >= 0"}, F(init.n), R_NONNEG},
-  {{"init", "m", AFSIM_KEY_INT, "0", "2D: mode number in y, >= 0"}, F(init.m), R_NONNEG},
-  {{"init", "seed", AFSIM_KEY_LONG, "1", "random seed, >= 0"}, F(init.seed), R_NONNEG},
-  {{"init", "file", AFSIM_KEY_STRING, "", "file: afsim HDF5 run to start from"}, F(init.file), R_ANY},
-  {{"init", "time", AFSIM_KEY_DOUBLE, "last", "file: sample time to start from"}, F(init.time), R_ANY},
+  {{"init", "type", AFSIM_KEY_CHOICE, "gauss", "initial condition", &init_choice, 0}, F(init.type), R_ANY},
+  {{"init", "amp", AFSIM_KEY_DOUBLE, "0.01", "perturbation amplitude, >= 0", NULL, 0}, F(init.amp), R_NONNEG},
+  {{"init", "x0", AFSIM_KEY_DOUBLE, "centre", "bump centre x", NULL, 0}, F(init.x0), R_ANY},
+  {{"init", "y0", AFSIM_KEY_DOUBLE, "centre", "2D: bump centre y", NULL, 0}, F(init.y0), R_ANY},
+  {{"init", "x1", AFSIM_KEY_DOUBLE, "random", "2D gauss2: second bump x", NULL, 0}, F(init.x1), R_ANY},
+  {{"init", "y1", AFSIM_KEY_DOUBLE, "random", "2D gauss2: second bump y", NULL, 0}, F(init.y1), R_ANY},
+  {{"init", "width", AFSIM_KEY_DOUBLE, "1", "bump width, > 0", NULL, 0}, F(init.width), R_POS},
+  {{"init", "n", AFSIM_KEY_INT, "1", "mode number in x, >= 0", NULL, 0}, F(init.n), R_NONNEG},
+  {{"init", "m", AFSIM_KEY_INT, "0", "2D: mode number in y, >= 0", NULL, 0}, F(init.m), R_NONNEG},
+  {{"init", "seed", AFSIM_KEY_LONG, "1", "random seed, >= 0", NULL, 0}, F(init.seed), R_NONNEG},
+  {{"init", "file", AFSIM_KEY_STRING, "", "file: afsim HDF5 run to start from", NULL, 0}, F(init.file), R_ANY},
+  {{"init", "time", AFSIM_KEY_DOUBLE, "last", "file: sample time to start from", NULL, 0}, F(init.time), R_ANY},
   /* [output] */
-  {{"output", "file", AFSIM_KEY_STRING, "run.h5", "HDF5 output file"}, F(output.file), R_ANY},
-  {{"output", "every", AFSIM_KEY_DOUBLE, "0.5", "sampling interval, > 0"}, F(output.every), R_POS},
-  {{"output", "N", AFSIM_KEY_INT, "0: domain.N", "1D: points of the stored samples (an even divisor of domain.N)"}, F(output.N), R_NONNEG},
-  {{"output", "Nx", AFSIM_KEY_INT, "0: domain.Nx", "2D: stored samples in x (an even divisor of domain.Nx)"}, F(output.Nx), R_NONNEG},
-  {{"output", "Ny", AFSIM_KEY_INT, "0: domain.Ny", "2D: stored samples in y (an even divisor of domain.Ny)"}, F(output.Ny), R_NONNEG},
-  {{"output", "png", AFSIM_KEY_STRING, "none", "kymograph figure (.png, .svg or .pdf)"}, F(output.png), R_ANY},
-  {{"output", "snapshots", AFSIM_KEY_STRING, "", "2D: times of the heat-map panels, comma-separated"}, F(output.snapshots), R_ANY},
-  {{"output", "section_y", AFSIM_KEY_DOUBLE, "Ly/2", "2D: y of the section kymograph"}, F(output.section_y), R_ANY},
-  {{"output", "movie", AFSIM_KEY_STRING, "", "2D: prefix of numbered PNG frames"}, F(output.movie), R_ANY},
-  {{"output", "compress", AFSIM_KEY_INT, "1", "run file: shuffle + deflate level of the fields, 0 (none) .. 9"}, F(output.compress), R_NONNEG},
-  {{"output", "fields", AFSIM_KEY_STRING, "A,I", "run file: fields stored, from A, I, v (1D), u, v (2D), velocity"}, F(output.fields), R_ANY},
-  {{"output", "max_size", AFSIM_KEY_DOUBLE, "10e9", "largest output file in bytes (run refuses above, unless --force), > 0"}, F(output.max_size), R_POS},
+  {{"output", "file", AFSIM_KEY_STRING, "run.h5", "HDF5 output file", NULL, RESUMABLE}, F(output.file), R_ANY},
+  {{"output", "every", AFSIM_KEY_DOUBLE, "0.5", "sampling interval, > 0", NULL, 0}, F(output.every), R_POS},
+  {{"output", "N", AFSIM_KEY_INT, "0: domain.N", "1D: points of the stored samples (an even divisor of domain.N)", NULL, 0}, F(output.N), R_NONNEG},
+  {{"output", "Nx", AFSIM_KEY_INT, "0: domain.Nx", "2D: stored samples in x (an even divisor of domain.Nx)", NULL, 0}, F(output.Nx), R_NONNEG},
+  {{"output", "Ny", AFSIM_KEY_INT, "0: domain.Ny", "2D: stored samples in y (an even divisor of domain.Ny)", NULL, 0}, F(output.Ny), R_NONNEG},
+  {{"output", "png", AFSIM_KEY_STRING, "none", "kymograph figure (.png, .svg or .pdf)", NULL, RESUMABLE}, F(output.png), R_ANY},
+  {{"output", "snapshots", AFSIM_KEY_STRING, "", "2D: times of the heat-map panels, comma-separated", NULL, RESUMABLE}, F(output.snapshots), R_ANY},
+  {{"output", "section_y", AFSIM_KEY_DOUBLE, "Ly/2", "2D: y of the section kymograph", NULL, 0}, F(output.section_y), R_ANY},
+  {{"output", "movie", AFSIM_KEY_STRING, "", "2D: prefix of numbered PNG frames", NULL, RESUMABLE}, F(output.movie), R_ANY},
+  {{"output", "compress", AFSIM_KEY_INT, "1", "run file: shuffle + deflate level of the fields, 0 (none) .. 9", NULL, 0}, F(output.compress), R_NONNEG},
+  {{"output", "fields", AFSIM_KEY_STRING, "A,I", "run file: fields stored, from A, I, v (1D), u, v (2D), velocity", NULL, 0}, F(output.fields), R_ANY},
+  {{"output", "max_size", AFSIM_KEY_DOUBLE, "10e9", "largest output file in bytes (run refuses above, unless --force), > 0", NULL, RESUMABLE}, F(output.max_size), R_POS},
   /* [fftw] */
-  {{"fftw", "planner", AFSIM_KEY_STRING, "estimate", "FFTW planner: estimate | measure | patient"}, F(fftw.planner), R_ANY},
-  {{"fftw", "wisdom", AFSIM_KEY_STRING, "", "FFTW wisdom file (imported, then updated)"}, F(fftw.wisdom), R_ANY},
-  {{"fftw", "threads", AFSIM_KEY_INT, "1", "threads for 2D transforms and loops, >= 1"}, F(fftw.threads), R_GE1},
+  {{"fftw", "planner", AFSIM_KEY_CHOICE, "estimate", "FFTW planner", &planner_choice, RESUMABLE}, F(fftw.planner), R_ANY},
+  {{"fftw", "wisdom", AFSIM_KEY_STRING, "", "FFTW wisdom file (imported, then updated)", NULL, RESUMABLE}, F(fftw.wisdom), R_ANY},
+  {{"fftw", "threads", AFSIM_KEY_INT, "1", "threads for 2D transforms and loops, >= 1", NULL, RESUMABLE}, F(fftw.threads), R_GE1},
 };
 #undef F
 
@@ -128,6 +159,21 @@ static int is_blank(const char *s) {
   return *s == '\0';
 }
 
+/* The text value of key i, without surrounding blanks, into its field. */
+static afsim_status copy_text(afsim_config *cfg, int i, const char *value, afsim_error *err) {
+  const key_def *k = &keys[i];
+  while (isspace((unsigned char)*value)) value++;
+  size_t n = strlen(value);
+  while (n > 0 && isspace((unsigned char)value[n - 1])) n--;
+  if (n >= k->size)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "%s.%s: value longer than %zu characters", k->info.section,
+                           k->info.name, k->size - 1);
+  char *dst = field(cfg, i);
+  memcpy(dst, value, n);
+  dst[n] = '\0';
+  return AFSIM_OK;
+}
+
 /* Parse value text into key i; on failure say what is allowed. */
 static afsim_status parse_into(afsim_config *cfg, int i, const char *value, afsim_error *err) {
   const key_def *k = &keys[i];
@@ -159,38 +205,27 @@ static afsim_status parse_into(afsim_config *cfg, int i, const char *value, afsi
       break;
     }
     case AFSIM_KEY_STRING: {
-      while (isspace((unsigned char)*value)) value++;
-      size_t n = strlen(value);
-      while (n > 0 && isspace((unsigned char)value[n - 1])) n--;
-      if (n >= k->size)
-        return afsim_error_set(err, AFSIM_ERR_INPUT, "%s.%s: value longer than %zu characters", k->info.section,
-                               k->info.name, k->size - 1);
+      afsim_status st = copy_text(cfg, i, value, err);
+      if (st != AFSIM_OK) return st;
       char *dst = field(cfg, i);
-      memcpy(dst, value, n);
-      dst[n] = '\0';
       if (strcmp(k->info.name, "png") == 0 && strcmp(dst, "none") == 0) dst[0] = '\0';
       break;
     }
-    case AFSIM_KEY_STRESS: {
-      char buf[32];
-      snprintf(buf, sizeof buf, "%s", value);
-      for (char *p = buf + strlen(buf); p > buf && isspace((unsigned char)p[-1]);) *--p = '\0';
-      const char *b = buf;
-      while (isspace((unsigned char)*b)) b++;
-      if (strcmp(b, "saturating") == 0) *(afsim_stress_kind *)field(cfg, i) = AFSIM_STRESS_SATURATING;
-      else if (strcmp(b, "linear") == 0) *(afsim_stress_kind *)field(cfg, i) = AFSIM_STRESS_LINEAR;
-      else return afsim_error_set(err, AFSIM_ERR_INPUT, "model.stress = '%s': must be saturating or linear", value);
-      break;
-    }
-    case AFSIM_KEY_DEALIAS: {
-      char buf[32];
-      snprintf(buf, sizeof buf, "%s", value);
-      for (char *p = buf + strlen(buf); p > buf && isspace((unsigned char)p[-1]);) *--p = '\0';
-      const char *b = buf;
-      while (isspace((unsigned char)*b)) b++;
-      if (strcmp(b, "none") == 0 || strcmp(b, "0") == 0) *(int *)field(cfg, i) = 0;
-      else if (strcmp(b, "2/3") == 0) *(int *)field(cfg, i) = 1;
-      else return afsim_error_set(err, AFSIM_ERR_INPUT, "domain.dealias = '%s': must be none or 2/3", value);
+    case AFSIM_KEY_CHOICE: {
+      const afsim_choice *ch = k->info.choice;
+      int idx = afsim_choice_index(ch, value);
+      if (idx < 0) {
+        char names[256];
+        afsim_choice_list(ch, NULL, names, sizeof names);
+        return afsim_error_set(err, AFSIM_ERR_INPUT, "%s.%s = '%s': must be %s", k->info.section, k->info.name, value,
+                               names);
+      }
+      if (ch->stored_as_index) {
+        *(int *)field(cfg, i) = idx;
+      } else {
+        afsim_status st = copy_text(cfg, i, value, err);
+        if (st != AFSIM_OK) return st;
+      }
       break;
     }
   }
@@ -513,21 +548,56 @@ static afsim_status check_range(const afsim_config *cfg, int i, afsim_error *err
   return AFSIM_OK;
 }
 
-/* The names name(0), name(1), ... as "a, b or c" in buf. */
-static void choice_list(const char *(*name)(int), char *buf, size_t len) {
+int afsim_choice_index(const afsim_choice *choice, const char *value) {
+  char buf[AFSIM_NAME_LEN];
+  while (isspace((unsigned char)*value)) value++;
+  size_t n = strlen(value);
+  while (n > 0 && isspace((unsigned char)value[n - 1])) n--;
+  if (n >= sizeof buf) return -1;
+  memcpy(buf, value, n);
+  buf[n] = '\0';
+  const char *name = buf, *canonical = choice->alias ? choice->alias(buf) : NULL;
+  for (int pass = 0; pass < 2; pass++, name = canonical)
+    for (int i = 0; name && choice->name(i); i++)
+      if (strcmp(choice->name(i), name) == 0) return i;
+  return -1;
+}
+
+void afsim_choice_list(const afsim_choice *choice, const char *sep, char *buf, size_t len) {
   int n = 0;
-  while (name(n)) n++;
-  buf[0] = '\0';
+  while (choice->name(n)) n++;
+  if (len) buf[0] = '\0';
   for (int i = 0; i < n; i++) {
     size_t used = strlen(buf);
-    snprintf(buf + used, len - used, "%s%s", i == 0 ? "" : i == n - 1 ? " or " : ", ", name(i));
+    const char *s = i == 0 ? "" : sep ? sep : i == n - 1 ? " or " : ", ";
+    snprintf(buf + used, len - used, "%s%s", s, choice->name(i));
   }
 }
 
-static int one_of(const char *s, const char *const *list) {
-  for (; *list; list++)
-    if (strcmp(s, *list) == 0) return 1;
-  return 0;
+void afsim_config_key_help(int i, char *buf, size_t len) {
+  if (i < 0 || i >= NKEYS) {
+    if (len) buf[0] = '\0';
+    return;
+  }
+  const afsim_key_info *k = &keys[i].info;
+  char names[256] = "";
+  if (k->choice) afsim_choice_list(k->choice, " | ", names, sizeof names);
+  snprintf(buf, len, "%s%s%s", k->help, names[0] ? ": " : "", names);
+}
+
+/* The text choices, which a caller may have written into the structure directly. */
+static afsim_status check_choices(const afsim_config *cfg, afsim_error *err) {
+  for (int i = 0; i < NKEYS; i++) {
+    const afsim_choice *ch = keys[i].info.choice;
+    if (!ch || ch->stored_as_index) continue;
+    const char *value = cfield(cfg, i);
+    if (afsim_choice_index(ch, value) >= 0) continue;
+    char names[256];
+    afsim_choice_list(ch, NULL, names, sizeof names);
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "%s.%s = '%s': must be %s", keys[i].info.section, keys[i].info.name,
+                           value, names);
+  }
+  return AFSIM_OK;
 }
 
 /* A key given explicitly (is_set == 1: a file or --set, not a stored configuration) that this
@@ -595,9 +665,6 @@ static afsim_status check_effect(const afsim_config *cfg, const afsim_stepper_ty
 
 /* domain.refine, N_max and the output grid (output.N / Nx / Ny; 0 follows the domain grid). */
 static afsim_status finalize_refine(const afsim_config *cfg, afsim_error *err) {
-  static const char *const modes[] = {"auto", "off", NULL};
-  if (!one_of(cfg->domain.refine, modes))
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "domain.refine = '%s': must be auto or off", cfg->domain.refine);
   int two_d = cfg->domain.dim == 2;
   for (int d = 0; d < 1 + two_d; d++) {
     int n0 = two_d ? (d ? cfg->domain.Ny : cfg->domain.Nx) : cfg->domain.N, no = afsim_config_output_n(cfg, d);
@@ -618,14 +685,8 @@ afsim_status afsim_config_finalize(afsim_config *cfg, afsim_error *err) {
   /* Derived defaults: the paper's AS = 3 A0, IS = 3 I0. */
   if (!cfg->is_set[key_index("model", "AS")]) cfg->model.AS = 3 * cfg->model.A0;
   if (!cfg->is_set[key_index("model", "IS")]) cfg->model.IS = 3 * cfg->model.I0;
+  if ((st = check_choices(cfg, err)) != AFSIM_OK) return st;
   const afsim_stepper_type *stepper = afsim_stepper_lookup(cfg->time.scheme);
-  if (!stepper) {
-    char *list = afsim_stepper_names();
-    afsim_error_set(err, AFSIM_ERR_INPUT, "time.scheme = '%s': unknown scheme (known: %s)", cfg->time.scheme,
-                    list ? list : "?");
-    free(list);
-    return AFSIM_ERR_INPUT;
-  }
   if (!cfg->is_set[key_index("time", "dt")]) cfg->time.dt = stepper->default_dt;
   double lx = cfg->domain.dim == 2 ? cfg->domain.Lx : cfg->domain.L;
   if (!cfg->is_set[key_index("init", "x0")]) cfg->init.x0 = 0.5 * lx;
@@ -634,16 +695,7 @@ afsim_status afsim_config_finalize(afsim_config *cfg, afsim_error *err) {
   for (int i = 0; i < NKEYS; i++)
     if ((st = check_range(cfg, i, err)) != AFSIM_OK) return st;
   const afsim_init_type *init = afsim_init_lookup(cfg->init.type);
-  if (!init) {
-    char names[256];
-    choice_list(afsim_init_name, names, sizeof names);
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "init.type = '%s': must be %s", cfg->init.type, names);
-  }
   if (init->check && (st = init->check(cfg, err)) != AFSIM_OK) return st;
-  static const char *const planners[] = {"estimate", "measure", "patient", NULL};
-  if (!one_of(cfg->fftw.planner, planners))
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "fftw.planner = '%s': must be estimate, measure or patient",
-                           cfg->fftw.planner);
   if (cfg->output.file[0] == '\0') return afsim_error_set(err, AFSIM_ERR_INPUT, "output.file is empty");
   if (cfg->output.compress > 9)
     return afsim_error_set(err, AFSIM_ERR_INPUT, "output.compress = %d: must be 0 (none) to 9", cfg->output.compress);
@@ -688,10 +740,14 @@ void afsim_config_value_text(const afsim_config *cfg, int i, char *buf, size_t l
     case AFSIM_KEY_INT: snprintf(buf, len, "%d", *(const int *)p); break;
     case AFSIM_KEY_LONG: snprintf(buf, len, "%ld", *(const long *)p); break;
     case AFSIM_KEY_STRING: snprintf(buf, len, "%s", (const char *)p); break;
-    case AFSIM_KEY_STRESS:
-      snprintf(buf, len, "%s", *(const afsim_stress_kind *)p == AFSIM_STRESS_LINEAR ? "linear" : "saturating");
+    case AFSIM_KEY_CHOICE:
+      if (k->info.choice->stored_as_index) {
+        const char *name = k->info.choice->name(*(const int *)p);
+        snprintf(buf, len, "%s", name ? name : "?");
+      } else {
+        snprintf(buf, len, "%s", (const char *)p);
+      }
       break;
-    case AFSIM_KEY_DEALIAS: snprintf(buf, len, "%s", *(const int *)p ? "2/3" : "none"); break;
   }
 }
 
@@ -701,8 +757,7 @@ double afsim_config_value_double(const afsim_config *cfg, int i) {
     case AFSIM_KEY_DOUBLE: return *(const double *)p;
     case AFSIM_KEY_INT: return *(const int *)p;
     case AFSIM_KEY_LONG: return (double)*(const long *)p;
-    case AFSIM_KEY_STRESS: return *(const afsim_stress_kind *)p;
-    case AFSIM_KEY_DEALIAS: return *(const int *)p;
+    case AFSIM_KEY_CHOICE: return keys[i].info.choice->stored_as_index ? *(const int *)p : NAN;
     case AFSIM_KEY_STRING: break;
   }
   return NAN;
@@ -756,7 +811,9 @@ char *afsim_config_help_text(void) {
       section = keys[i].info.section;
       sb_printf(&b, "  [%s]\n", section);
     }
-    sb_printf(&b, "    %-10s %-40s default %s\n", keys[i].info.name, keys[i].info.help, keys[i].info.default_text);
+    char help[512];
+    afsim_config_key_help(i, help, sizeof help);
+    sb_printf(&b, "    %-10s %-40s default %s\n", keys[i].info.name, help, keys[i].info.default_text);
   }
   if (b.oom) { free(b.s); return NULL; }
   return b.s;

@@ -634,18 +634,14 @@ static afsim_status resume_grid(run_ctx *c, double t_ck, afsim_error *err) {
   return AFSIM_OK;
 }
 
-/* Only time.T (and the names of outputs) may change when a run is resumed. */
+/* Only time.T (and the names of outputs, how transforms are planned) may change when a run
+ * is resumed: the keys marked resumable in the config table. */
 static afsim_status check_resume_compatible(const afsim_config *stored, const afsim_config *cfg, afsim_error *err) {
-  static const char *const free_keys[] = {"time.T", "output.file", "output.png", "output.movie",
-                                          "output.snapshots", "fftw.planner", "fftw.wisdom", "fftw.threads",
-                                          "output.max_size"};
   for (int i = 0; i < afsim_config_key_count(); i++) {
     const afsim_key_info *k = afsim_config_key(i);
+    if (k->resumable) continue;
     char name[96];
     snprintf(name, sizeof name, "%s.%s", k->section, k->name);
-    int skip = 0;
-    for (size_t f = 0; f < sizeof free_keys / sizeof free_keys[0]; f++) skip |= strcmp(name, free_keys[f]) == 0;
-    if (skip) continue;
     char a[AFSIM_PATH_LEN + 8], b[AFSIM_PATH_LEN + 8];
     afsim_config_value_text(stored, i, a, sizeof a);
     afsim_config_value_text(cfg, i, b, sizeof b);

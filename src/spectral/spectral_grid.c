@@ -18,9 +18,16 @@ void *afsim_spectral_alloc(size_t bytes) {
 }
 void afsim_spectral_dealloc(void *p) { fftw_free(p); }
 
+/* The planners by AFSIM_PLAN_* value: THE list of fftw.planner names. */
+static const char *const planner_names[] = {"estimate", "measure", "patient"};
+
+const char *afsim_spectral_planner_name(int i) {
+  return i >= 0 && i < (int)(sizeof planner_names / sizeof planner_names[0]) ? planner_names[i] : NULL;
+}
+
 unsigned afsim_spectral_planner_flags(const char *name) {
-  if (name && strcmp(name, "measure") == 0) return AFSIM_PLAN_MEASURE;
-  if (name && strcmp(name, "patient") == 0) return AFSIM_PLAN_PATIENT;
+  for (int i = 1; name && afsim_spectral_planner_name(i); i++)
+    if (strcmp(name, planner_names[i]) == 0) return (unsigned)i;
   return AFSIM_PLAN_ESTIMATE;
 }
 
