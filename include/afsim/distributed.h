@@ -49,6 +49,8 @@ int afsim_mpi_distributed(void);
  * and agrees on the watchdog. A distributed pde serves as a system and for
  * afsim_pde_to_physical / afsim_pde_from_physical of local slabs; afsim_pde_mean and
  * afsim_pde_tail_fraction describe the local modes only. */
+afsim_status afsim_pde_new_distributed(afsim_pde **pde, const afsim_pde_opts *opts, afsim_error *err);
+/* The same from a finalized config (src/core/pde_config.c). */
 afsim_status afsim_pde_create_distributed(afsim_pde **pde, const afsim_config *cfg, afsim_error *err);
 
 /* Rows of the global grid held by this process's slab of a (distributed) pde: 0 and Ny

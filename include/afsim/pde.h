@@ -31,7 +31,21 @@ typedef struct afsim_pde afsim_pde;
 typedef void (*afsim_forcing_fn)(void *ctx, double t, size_t npoints, const double *x, const double *y,
                                  double *gA, double *gI);
 
-/* Build grid, plans (planner from cfg->fftw) and work arrays from a finalized config. */
+/* What the model needs: its parameters, the grid and how transforms are planned. */
+typedef struct afsim_pde_opts {
+  afsim_model_params model; /* Eqs. (7)-(9); eps (2D) gives kappa = 1 + eps */
+  afsim_spectral_opts grid; /* dim, nx, ny, lx, ly (ny, ly ignored in 1D), dealias, planner, threads
+                               (FFTW and the pointwise loops, 2D); max_batch is set by the model */
+  const char *wisdom;       /* FFTW wisdom file imported before planning and exported after (NULL, "": none) */
+} afsim_pde_opts;
+
+/* Build grid, plans and work arrays. */
+afsim_status afsim_pde_new(afsim_pde **pde, const afsim_pde_opts *opts, afsim_error *err);
+
+/* The run layer's adapters (src/core/pde_config.c, which knows the configuration): the
+ * options of a finalized config ([model], [domain], [fftw]; opts->wisdom points into cfg),
+ * and afsim_pde_new of them. */
+void afsim_pde_opts_from_config(const afsim_config *cfg, afsim_pde_opts *opts);
 afsim_status afsim_pde_create(afsim_pde **pde, const afsim_config *cfg, afsim_error *err);
 void afsim_pde_free(afsim_pde *pde);
 

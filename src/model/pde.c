@@ -266,36 +266,9 @@ static afsim_status pde_allreduce_sum(void *ctx, double *values, int n) {
   return afsim_spectral_allreduce_sum(p->sp, values, n);
 }
 
-static afsim_status pde_create(afsim_pde **out, const afsim_config *cfg, int distributed, afsim_error *err) {
-  *out = NULL;
-  afsim_pde *p = calloc(1, sizeof *p);
-  if (!p) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-  p->model = cfg->model;
-  p->dim = cfg->domain.dim;
-  p->kappa = p->dim == 2 ? 1 + cfg->model.eps : 1;
-  p->threads = p->dim == 2 && cfg->fftw.threads > 1 ? cfg->fftw.threads : 1;
-  afsim_spectral_opts so = {
-      .dim = p->dim,
-      .nx = p->dim == 2 ? cfg->domain.Nx : cfg->domain.N,
-      .ny = p->dim == 2 ? cfg->domain.Ny : 1,
-      .lx = p->dim == 2 ? cfg->domain.Lx : cfg->domain.L,
-      .ly = p->dim == 2 ? cfg->domain.Ly : 1,
-      .dealias = cfg->domain.dealias,
-      .planner = afsim_spectral_planner_flags(cfg->fftw.planner),
-      .threads = cfg->fftw.threads,
-      .max_batch = 2 * p->dim + 1,
-  };
-  if (cfg->fftw.wisdom[0]) afsim_spectral_import_wisdom(cfg->fftw.wisdom);
-  afsim_status st = distributed ? afsim_spectral_create_distributed(&p->sp, &so, err)
-                                : afsim_spectral_create(&p->sp, &so, err);
-  if (st != AFSIM_OK) {
-    free(p);
-    return st;
-  }
-  if (cfg->fftw.wisdom[0]) afsim_spectral_export_wisdom(cfg->fftw.wisdom);
-  size_t np = p->npoints = afsim_spectral_npoints(p->sp);
-  size_t nm = p->nmodes = afsim_spectral_nmodes(p->sp);
-  p->ntotal = (double)afsim_spectral_ntotal(p->sp);
+/* The work arrays of a model on its grid (npoints, nmodes set); AFSIM_ERR_NOMEM frees p. */
+static afsim_status pde_alloc(afsim_pde *p, afsim_error *err) {
+  size_t np = p->npoints, nm = p->nmodes;
   int dim = p->dim;
   p->lin = afsim_spectral_alloc(4 * nm * sizeof(double));
   p->vfac = afsim_spectral_alloc(nm * sizeof(double));
@@ -310,32 +283,45 @@ static afsim_status pde_create(afsim_pde **out, const afsim_config *cfg, int dis
   p->flux_hat = afsim_spectral_alloc((size_t)(2 * dim + 1) * nm * sizeof(double complex));
   p->x = afsim_spectral_alloc(np * sizeof(double));
   p->y = dim == 2 ? afsim_spectral_alloc(np * sizeof(double)) : NULL;
+  p->tail_code = malloc(nm);
   if (!p->lin || !p->vfac || !p->grow_fac || !p->div_fac || !p->fields || !p->stress || !p->vel || !p->flux || !p->stress_hat || !p->vel_hat ||
-      !p->flux_hat || !p->x || (dim == 2 && !p->y)) {
+      !p->flux_hat || !p->x || (dim == 2 && !p->y) || !p->tail_code) {
     afsim_pde_free(p);
     return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory for a %zu-point grid", np);
   }
+  return AFSIM_OK;
+}
+
+/* The per-mode factors: L, the velocity response, N's growth and divergence factors. */
+static void pde_factors(afsim_pde *p) {
+  size_t nm = p->nmodes;
   const double *k2 = afsim_spectral_k2(p->sp);
   const double *kdx = afsim_spectral_kd(p->sp, 0), *kdy = afsim_spectral_kd(p->sp, 1);
   const unsigned char *keep = afsim_spectral_keep(p->sp);
   for (size_t m = 0; m < nm; m++) {
     /* L: diffusion, -k^2 for A and -alpha k^2 for I (re and im parts alike) */
     p->lin[2 * m] = p->lin[2 * m + 1] = -k2[m];
-    p->lin[2 * nm + 2 * m] = p->lin[2 * nm + 2 * m + 1] = -cfg->model.alpha * k2[m];
+    p->lin[2 * nm + 2 * m] = p->lin[2 * nm + 2 * m + 1] = -p->model.alpha * k2[m];
     /* The velocity equation is discretised with the derivative wavenumbers kd in every
      * term, so the 2x2 system of Eqs. (22)-(23) has the closed-form solution
      * Pe i kd f_hat / (1 + kappa |kd|^2) on every mode, the Nyquist lines (kd = 0 there)
      * included (docs/2d.md). Off those lines |kd|^2 = k2 bit for bit; in 1D v_hat is 0 on
      * the Nyquist mode either way. */
     double kd2 = kdx[m] * kdx[m] + kdy[m] * kdy[m];
-    p->vfac[m] = keep[m] ? cfg->model.Pe / (1 + p->kappa * kd2) / p->ntotal : 0;
+    p->vfac[m] = keep[m] ? p->model.Pe / (1 + p->kappa * kd2) / p->ntotal : 0;
     /* N's per-mode factors, with the dealiasing mask and the 1/npoints of the forward
      * transform folded in (so the assembly loop has no branches) */
     const double scale = 1.0 / p->ntotal;
     p->grow_fac[m] = keep[m] ? scale : 0;
     p->div_fac[m] = keep[m] ? scale * kdx[m] : 0;
-    if (dim == 2) p->div_fac[nm + m] = keep[m] ? scale * kdy[m] : 0;
+    if (p->dim == 2) p->div_fac[nm + m] = keep[m] ? scale * kdy[m] : 0;
   }
+}
+
+/* Grid coordinates of the rows held here, and the resolution watch's code of each mode. */
+static void pde_grid(afsim_pde *p) {
+  size_t nm = p->nmodes;
+  int dim = p->dim;
   int nx = afsim_spectral_n(p->sp, 0), ny = afsim_spectral_n(p->sp, 1);
   double dx = afsim_spectral_len(p->sp, 0) / nx, dy = afsim_spectral_len(p->sp, 1) / ny;
   /* the rows held here: all of them, or the slab of a distributed grid */
@@ -347,42 +333,66 @@ static afsim_status pde_create(afsim_pde **out, const afsim_config *cfg, int dis
       p->x[(size_t)jl * nx + i] = i * dx;
       if (p->y) p->y[(size_t)jl * nx + i] = j * dy;
     }
-  if (!(p->tail_code = malloc(nm))) {
-    afsim_pde_free(p);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory for a %zu-point grid", np);
+  const unsigned char *keep = afsim_spectral_keep(p->sp);
+  int dealias = 0;
+  for (size_t m = 0; m < nm && !dealias; m++) dealias = !keep[m];
+  double rx = dealias ? nx / 3.0 : nx / 2.0, ry = dealias ? ny / 3.0 : ny / 2.0;
+  for (size_t m = 0; m < nm; m++) {
+    int ix, iy;
+    afsim_spectral_mode_index(p->sp, m, &ix, &iy);
+    double ax = ix / rx, ay = dim == 2 ? abs(iy) / ry : 0;
+    p->tail_code[m] = (unsigned char)((ax > 2.0 / 3.0) | (ay > 2.0 / 3.0) << 1 | (ax > 1.0 / 3.0) << 2 |
+                                      (ay > 1.0 / 3.0) << 3);
   }
-  {
-    int dealias = 0;
-    for (size_t m = 0; m < nm && !dealias; m++) dealias = !keep[m];
-    double rx = dealias ? nx / 3.0 : nx / 2.0, ry = dealias ? ny / 3.0 : ny / 2.0;
-    for (size_t m = 0; m < nm; m++) {
-      int ix, iy;
-      afsim_spectral_mode_index(p->sp, m, &ix, &iy);
-      double ax = ix / rx, ay = dim == 2 ? abs(iy) / ry : 0;
-      p->tail_code[m] = (unsigned char)((ax > 2.0 / 3.0) | (ay > 2.0 / 3.0) << 1 | (ax > 1.0 / 3.0) << 2 |
-                                        (ay > 1.0 / 3.0) << 3);
-    }
-    size_t m1 = 1;
-    while (m1 < nm && !(p->tail_code[m1] & 4)) m1++;
-    size_t m2 = m1;
-    while (m2 < nm && !(p->tail_code[m2] & 1)) m2++;
-    p->tail_m1 = m1;
-    p->tail_m2 = m2;
+  size_t m1 = 1;
+  while (m1 < nm && !(p->tail_code[m1] & 4)) m1++;
+  size_t m2 = m1;
+  while (m2 < nm && !(p->tail_code[m2] & 1)) m2++;
+  p->tail_m1 = m1;
+  p->tail_m2 = m2;
+}
+
+static afsim_status pde_create(afsim_pde **out, const afsim_pde_opts *o, int distributed, afsim_error *err) {
+  *out = NULL;
+  afsim_pde *p = calloc(1, sizeof *p);
+  if (!p) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  p->model = o->model;
+  p->dim = o->grid.dim;
+  p->kappa = p->dim == 2 ? 1 + o->model.eps : 1;
+  p->threads = p->dim == 2 && o->grid.threads > 1 ? o->grid.threads : 1;
+  afsim_spectral_opts so = o->grid;
+  so.ny = p->dim == 2 ? so.ny : 1;
+  so.ly = p->dim == 2 ? so.ly : 1;
+  so.max_batch = 2 * p->dim + 1;
+  int wisdom = o->wisdom && o->wisdom[0];
+  if (wisdom) afsim_spectral_import_wisdom(o->wisdom);
+  afsim_status st = distributed ? afsim_spectral_create_distributed(&p->sp, &so, err)
+                                : afsim_spectral_create(&p->sp, &so, err);
+  if (st != AFSIM_OK) {
+    free(p);
+    return st;
   }
-  p->sys = (afsim_system){.dim = 4 * nm, .lin = p->lin, .nonlinear = pde_nonlinear, .ctx = p,
+  if (wisdom) afsim_spectral_export_wisdom(o->wisdom);
+  p->npoints = afsim_spectral_npoints(p->sp);
+  p->nmodes = afsim_spectral_nmodes(p->sp);
+  p->ntotal = (double)afsim_spectral_ntotal(p->sp);
+  if ((st = pde_alloc(p, err)) != AFSIM_OK) return st;
+  pde_factors(p);
+  pde_grid(p);
+  p->sys = (afsim_system){.dim = 4 * p->nmodes, .lin = p->lin, .nonlinear = pde_nonlinear, .ctx = p,
                           .rhs_count = &p->rhs_count,
                           .allreduce_sum = distributed ? pde_allreduce_sum : NULL};
   *out = p;
   return AFSIM_OK;
 }
 
-afsim_status afsim_pde_create(afsim_pde **out, const afsim_config *cfg, afsim_error *err) {
-  return pde_create(out, cfg, 0, err);
+afsim_status afsim_pde_new(afsim_pde **out, const afsim_pde_opts *o, afsim_error *err) {
+  return pde_create(out, o, 0, err);
 }
 
-afsim_status afsim_pde_create_distributed(afsim_pde **out, const afsim_config *cfg, afsim_error *err) {
-  if (cfg->domain.dim != 2) return afsim_error_set(err, AFSIM_ERR_INPUT, "distributed runs need domain.dim = 2");
-  return pde_create(out, cfg, 1, err);
+afsim_status afsim_pde_new_distributed(afsim_pde **out, const afsim_pde_opts *o, afsim_error *err) {
+  if (o->grid.dim != 2) return afsim_error_set(err, AFSIM_ERR_INPUT, "distributed runs need domain.dim = 2");
+  return pde_create(out, o, 1, err);
 }
 
 void afsim_pde_rows(const afsim_pde *p, int *row0, int *nrows) {
