@@ -13,28 +13,31 @@ static int key_set(const afsim_config *cfg, const char *key) {
   return i >= 0 && cfg->is_set[i];
 }
 
-/* The box of cfg: periods in x and y (1 for y in 1D). */
-static void box(const afsim_config *cfg, double *lx, double *ly) {
+/* The grid of pde and the box of cfg: periods in x and y (1 for y in 1D). */
+typedef struct grid_view {
+  size_t np;
+  const double *x, *y; /* y NULL in 1D */
+  double lx, ly;
+  int two_d;
+} grid_view;
+
+static grid_view view(const afsim_config *cfg, afsim_pde *pde) {
   int two_d = cfg->domain.dim == 2;
-  *lx = two_d ? cfg->domain.Lx : cfg->domain.L;
-  *ly = two_d ? cfg->domain.Ly : 1;
+  return (grid_view){.np = afsim_pde_npoints(pde), .x = afsim_pde_x(pde), .y = afsim_pde_y(pde),
+                     .lx = two_d ? cfg->domain.Lx : cfg->domain.L, .ly = two_d ? cfg->domain.Ly : 1, .two_d = two_d};
 }
 
 /* "small localized perturbation" (Sec. 4): nb Gaussian bumps on A, periodic distance. */
 static void bumps(const afsim_config *cfg, afsim_pde *pde, int nb, const double *cx, const double *cy, double *A,
                   double *Iv) {
-  size_t np = afsim_pde_npoints(pde);
-  const double *x = afsim_pde_x(pde), *y = afsim_pde_y(pde);
+  grid_view g = view(cfg, pde);
   const afsim_init_params *in = &cfg->init;
-  double lx, ly;
-  box(cfg, &lx, &ly);
-  int two_d = cfg->domain.dim == 2;
-  for (size_t j = 0; j < np; j++) {
+  for (size_t j = 0; j < g.np; j++) {
     double a = cfg->model.A0;
     for (int b = 0; b < nb; b++) {
-      double dx = wrap(x[j] - cx[b], lx), r2 = dx * dx;
-      if (two_d) {
-        double dy = wrap(y[j] - cy[b], ly);
+      double dx = wrap(g.x[j] - cx[b], g.lx), r2 = dx * dx;
+      if (g.two_d) {
+        double dy = wrap(g.y[j] - cy[b], g.ly);
         r2 += dy * dy;
       }
       a += in->amp * exp(-r2 / (in->width * in->width));
@@ -54,14 +57,14 @@ static afsim_status fill_gauss(const afsim_config *cfg, afsim_pde *pde, double *
 static afsim_status fill_gauss2(const afsim_config *cfg, afsim_pde *pde, double *A, double *Iv, afsim_error *err) {
   (void)err;
   const afsim_init_params *in = &cfg->init;
-  double cx[2] = {in->x0, in->x1}, cy[2] = {in->y0, in->y1}, lx, ly;
-  box(cfg, &lx, &ly);
+  double cx[2] = {in->x0, in->x1}, cy[2] = {in->y0, in->y1};
+  grid_view g = view(cfg, pde);
   afsim_rng rng;
   afsim_rng_seed(&rng, (unsigned long long)in->seed);
   double r[4];
   for (int k = 0; k < 4; k++) r[k] = afsim_rng_uniform(&rng);
-  if (!key_set(cfg, "init.x0") && !key_set(cfg, "init.y0")) { cx[0] = r[0] * lx; cy[0] = r[1] * ly; }
-  if (!key_set(cfg, "init.x1") || !key_set(cfg, "init.y1")) { cx[1] = r[2] * lx; cy[1] = r[3] * ly; }
+  if (!key_set(cfg, "init.x0") && !key_set(cfg, "init.y0")) { cx[0] = r[0] * g.lx; cy[0] = r[1] * g.ly; }
+  if (!key_set(cfg, "init.x1") || !key_set(cfg, "init.y1")) { cx[1] = r[2] * g.lx; cy[1] = r[3] * g.ly; }
   bumps(cfg, pde, 2, cx, cy, A, Iv);
   return AFSIM_OK;
 }
@@ -73,14 +76,10 @@ static afsim_status check_gauss2(const afsim_config *cfg, afsim_error *err) {
 
 static afsim_status fill_mode(const afsim_config *cfg, afsim_pde *pde, double *A, double *Iv, afsim_error *err) {
   (void)err;
-  size_t np = afsim_pde_npoints(pde);
-  const double *x = afsim_pde_x(pde), *y = afsim_pde_y(pde);
+  grid_view g = view(cfg, pde);
   const afsim_init_params *in = &cfg->init;
-  double lx, ly;
-  box(cfg, &lx, &ly);
-  int two_d = cfg->domain.dim == 2;
-  for (size_t j = 0; j < np; j++) {
-    double ph = 2 * M_PI * (in->n * x[j] / lx + (two_d ? in->m * y[j] / ly : 0));
+  for (size_t j = 0; j < g.np; j++) {
+    double ph = 2 * M_PI * (in->n * g.x[j] / g.lx + (g.two_d ? in->m * g.y[j] / g.ly : 0));
     A[j] = cfg->model.A0 + in->amp * cos(ph);
     Iv[j] = cfg->model.I0;
   }

@@ -79,21 +79,11 @@ static const afsim_spectral_backend serial_backend = {
 
 afsim_status afsim_spectral_create(afsim_spectral **out, const afsim_spectral_opts *o, afsim_error *err) {
   *out = NULL;
-  if (o->dim != 1 && o->dim != 2) return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: dim must be 1 or 2");
-  if (o->nx < 2 || o->nx % 2 || (o->dim == 2 && (o->ny < 2 || o->ny % 2)))
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: grid sizes must be even");
-  if (o->max_batch < 1 || o->max_batch > AFSIM_MAX_BATCH)
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: batch size must be 1..%d", AFSIM_MAX_BATCH);
-  afsim_spectral *sp = calloc(1, sizeof *sp);
-  if (!sp) return afsim_error_set(err, AFSIM_ERR_NOMEM, "spectral: out of memory");
-  sp->dim = o->dim;
-  sp->n[0] = o->nx;
-  sp->n[1] = o->dim == 2 ? o->ny : 1;
-  sp->len[0] = o->lx;
-  sp->len[1] = o->dim == 2 ? o->ly : 1;
-  sp->max_batch = o->max_batch;
+  afsim_spectral *sp;
+  afsim_status st = afsim_spectral_new(&sp, o, err);
+  if (st != AFSIM_OK) return st;
   sp->ops = &serial_backend;
-  afsim_status st = afsim_spectral_init_grid(sp, o, 0, sp->n[1], err);
+  st = afsim_spectral_init_grid(sp, o, 0, sp->n[1], err);
   if (st != AFSIM_OK) {
     afsim_spectral_free(sp);
     return st;

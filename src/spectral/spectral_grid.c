@@ -52,6 +52,25 @@ void afsim_spectral_free(afsim_spectral *sp) {
   free(sp);
 }
 
+afsim_status afsim_spectral_new(afsim_spectral **out, const afsim_spectral_opts *o, afsim_error *err) {
+  *out = NULL;
+  if (o->dim != 1 && o->dim != 2) return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: dim must be 1 or 2");
+  if (o->nx < 2 || o->nx % 2 || (o->dim == 2 && (o->ny < 2 || o->ny % 2)))
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: grid sizes must be even");
+  if (o->max_batch < 1 || o->max_batch > AFSIM_MAX_BATCH)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: batch size must be 1..%d", AFSIM_MAX_BATCH);
+  afsim_spectral *sp = calloc(1, sizeof *sp);
+  if (!sp) return afsim_error_set(err, AFSIM_ERR_NOMEM, "spectral: out of memory");
+  sp->dim = o->dim;
+  sp->n[0] = o->nx;
+  sp->n[1] = o->dim == 2 ? o->ny : 1;
+  sp->len[0] = o->lx;
+  sp->len[1] = o->dim == 2 ? o->ly : 1;
+  sp->max_batch = o->max_batch;
+  *out = sp;
+  return AFSIM_OK;
+}
+
 afsim_status afsim_spectral_init_grid(afsim_spectral *sp, const afsim_spectral_opts *o, int row0, int nrows,
                                       afsim_error *err) {
   int nxc = sp->n[0] / 2 + 1;

@@ -50,6 +50,10 @@ struct afsim_spectral {
   const afsim_spectral_backend *ops;
 };
 
+/* Check o (dimension, even grid sizes, batch size) and allocate the grid object with its
+ * sizes and periods; the back-end then sets ops and calls afsim_spectral_init_grid. */
+afsim_status afsim_spectral_new(afsim_spectral **sp, const afsim_spectral_opts *o, afsim_error *err);
+
 /* Allocate and fill the per-mode arrays for rows [row0, row0 + nrows) (sets npoints,
  * nmodes, ntotal from sp->n). */
 afsim_status afsim_spectral_init_grid(afsim_spectral *sp, const afsim_spectral_opts *o, int row0, int nrows,

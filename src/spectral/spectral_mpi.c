@@ -114,33 +114,24 @@ afsim_status afsim_spectral_create_distributed(afsim_spectral **out, const afsim
   MPI_Initialized(&initialized);
   if (!initialized) return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: distributed grid without MPI");
   if (o->dim != 2) return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: only 2D grids are distributed");
-  if (o->nx < 2 || o->nx % 2 || o->ny < 2 || o->ny % 2)
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: grid sizes must be even");
-  if (o->max_batch < 1 || o->max_batch > AFSIM_MAX_BATCH)
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: batch size must be 1..%d", AFSIM_MAX_BATCH);
+  afsim_spectral *sp;
+  afsim_status st = afsim_spectral_new(&sp, o, err);
+  if (st != AFSIM_OK) return st;
   pthread_once(&mpi_fftw_once, init_mpi_fftw);
-  afsim_spectral *sp = calloc(1, sizeof *sp);
   afsim_spectral_dist *d = calloc(1, sizeof *d);
-  if (!sp || !d) {
-    free(sp);
-    free(d);
+  if (!d) {
+    afsim_spectral_free(sp);
     return afsim_error_set(err, AFSIM_ERR_NOMEM, "spectral: out of memory");
   }
   sp->dist = d;
   sp->ops = &dist_backend;
   MPI_Comm_rank(MPI_COMM_WORLD, &d->rank);
   MPI_Comm_size(MPI_COMM_WORLD, &d->size);
-  sp->dim = 2;
-  sp->n[0] = o->nx;
-  sp->n[1] = o->ny;
-  sp->len[0] = o->lx;
-  sp->len[1] = o->ly;
-  sp->max_batch = o->max_batch;
   const ptrdiff_t nxc = o->nx / 2 + 1;
   /* the r2c layout: local_n0 rows of Nx/2+1 complex numbers (real side: 2 (Nx/2+1) doubles) */
   ptrdiff_t alloc = fftw_mpi_local_size_2d(o->ny, nxc, MPI_COMM_WORLD, &d->local_n0, &d->local_0_start);
   if (alloc < 1) alloc = 1;
-  afsim_status st = afsim_spectral_init_grid(sp, o, (int)d->local_0_start, (int)d->local_n0, err);
+  st = afsim_spectral_init_grid(sp, o, (int)d->local_0_start, (int)d->local_n0, err);
   d->rbuf = fftw_alloc_real(2 * (size_t)alloc);
   d->cbuf = fftw_alloc_complex((size_t)alloc);
   if (st == AFSIM_OK && (!d->rbuf || !d->cbuf)) st = afsim_error_set(err, AFSIM_ERR_NOMEM, "spectral: out of memory");
