@@ -1,6 +1,8 @@
 /* afsim sweep: many runs as one command, on threads and (under mpirun) MPI ranks. */
 #include <math.h>
+#ifdef AFSIM_HAVE_MPI /* -DAFSIM_MPI=OFF: cmake/mpi.cmake */
 #include <mpi.h>
+#endif
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -90,6 +92,11 @@ int cmd_sweep(int argc, char **argv) {
   int use_mpi = getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
   int rank = 0;
   cli_begin("sweep", argc, argv);
+#ifndef AFSIM_HAVE_MPI
+  if (use_mpi)
+    return cli_fail("sweep", AFSIM_ERR_INPUT, "this afsim was built without MPI (-DAFSIM_MPI=OFF): run the sweep "
+                    "without mpirun (--jobs N runs it on threads), or rebuild with MPI");
+#else
   if (use_mpi) {
     int provided;
     MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
@@ -100,6 +107,7 @@ int cmd_sweep(int argc, char **argv) {
       if (!freopen("/dev/null", "w", stdout)) fclose(stdout);
     }
   }
+#endif
   int rc = CLI_OK;
 #define FAIL(...)                                           \
   do {                                                      \
@@ -301,6 +309,8 @@ done:
 #undef FAIL
   afsim_sweep_plan_free(plan);
   free(plot_text);
+#ifdef AFSIM_HAVE_MPI
   if (use_mpi) MPI_Finalize();
+#endif
   return rc;
 }

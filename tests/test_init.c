@@ -155,7 +155,37 @@ static void test_gauss2(void) {
   afsim_pde_free(pde);
 }
 
+/* The model built from options written by hand (no configuration) is the model of the
+ * configuration: the same state and the same N(u), bit for bit (1D and 2D). */
+static void test_pde_opts(void) {
+  for (int dim = 1; dim <= 2; dim++) {
+    const char *s1[] = {"domain.N=64", "domain.L=30", "model.Pe=20", "init.amp=0.3"};
+    const char *s2[] = {"domain.dim=2", "domain.Nx=16", "domain.Ny=8", "domain.Lx=6", "domain.Ly=3", "model.eps=2",
+                        "domain.dealias=2/3", "model.stress=linear", "init.amp=0.3"};
+    afsim_config cfg;
+    afsim_pde *a = dim == 1 ? make(&cfg, s1, 4) : make(&cfg, s2, 9);
+    afsim_pde_opts o = {.model = cfg.model, .wisdom = NULL};
+    o.grid = dim == 1 ? (afsim_spectral_opts){.dim = 1, .nx = 64, .lx = 30, .threads = 1}
+                      : (afsim_spectral_opts){.dim = 2, .nx = 16, .ny = 8, .lx = 6, .ly = 3, .dealias = 1, .threads = 1};
+    afsim_pde *b = NULL;
+    afsim_error err;
+    CHECK_MSG(afsim_pde_new(&b, &o, &err) == AFSIM_OK, "%s", err.msg);
+    size_t len = afsim_pde_state_len(a);
+    CHECK(afsim_pde_state_len(b) == len && afsim_pde_npoints(b) == afsim_pde_npoints(a));
+    double *u = calloc(4 * len, sizeof(double)), *v = u + len, *nu = u + 2 * len, *nv = u + 3 * len;
+    CHECK(afsim_initial_condition(&cfg, a, u, &err) == AFSIM_OK && afsim_initial_condition(&cfg, b, v, &err) == AFSIM_OK);
+    const afsim_system *sa = afsim_pde_system(a), *sb = afsim_pde_system(b);
+    CHECK(sa->nonlinear(sa->ctx, 0, u, nu, &err) == AFSIM_OK && sb->nonlinear(sb->ctx, 0, v, nv, &err) == AFSIM_OK);
+    CHECK(memcmp(u, v, len * sizeof(double)) == 0 && memcmp(nu, nv, len * sizeof(double)) == 0);
+    CHECK(memcmp(sa->lin, sb->lin, len * sizeof(double)) == 0);
+    free(u);
+    afsim_pde_free(a);
+    afsim_pde_free(b);
+  }
+}
+
 int main(void) {
+  test_pde_opts();
   test_registry();
   test_gauss2();
   test_rng();

@@ -12,7 +12,9 @@
 #include <cblas.h>
 #include <errno.h>
 #include <math.h>
+#ifdef AFSIM_HAVE_MPI /* -DAFSIM_MPI=OFF: no MPI engine (cmake/mpi.cmake) */
 #include <mpi.h>
+#endif
 #include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -312,17 +314,22 @@ static void root_loop(engine *e, root_state *r, const mpi_ctx *m, double t0) {
   report(o, r, t0);
   for (;;) {
     if (o->stop && *o->stop) e->stop = 1;
+#ifdef AFSIM_HAVE_MPI
     if (e->stop && m->on && !stop_sent) {
       for (int k = 1; k < m->size; k++)
         if (!done[k]) MPI_Send(NULL, 0, MPI_BYTE, k, TAG_STOP, MPI_COMM_WORLD);
       stop_sent = 1;
     }
+#else
+    (void)stop_sent;
+#endif
     while (!e->stop && r->next < r->ntodo && e->outstanding < (size_t)e->jobs) assign_local(e, r->todo[r->next++]);
 
     size_t n = got ? take_outcomes(e, got, 0) : 0;
     int changed = n > 0;
     for (size_t i = 0; i < n; i++) root_outcome(r, e, &got[i]);
 
+#ifdef AFSIM_HAVE_MPI
     if (m->on && msg) {
       int flag;
       MPI_Status ms;
@@ -344,6 +351,7 @@ static void root_loop(engine *e, root_state *r, const mpi_ctx *m, double t0) {
         }
       }
     }
+#endif
     double now = afsim_wall_time();
     if (changed || now - last_report >= 0.2) {
       report(o, r, t0);
@@ -363,6 +371,7 @@ static void root_loop(engine *e, root_state *r, const mpi_ctx *m, double t0) {
   free(done);
 }
 
+#ifdef AFSIM_HAVE_MPI
 static void worker_rank_loop(engine *e) {
   const afsim_sweep_opts *o = e->o;
   outcome *got = malloc((size_t)e->jobs * sizeof *got);
@@ -424,6 +433,7 @@ static void worker_rank_loop(engine *e) {
   free(got);
   free(msg);
 }
+#endif
 
 /* Rank 0's verdict on the start, shared with every rank. */
 typedef struct start_msg {
@@ -437,10 +447,14 @@ afsim_status afsim_sweep_execute(const afsim_sweep_plan *plan, const afsim_sweep
   memset(sum, 0, sizeof *sum);
   mpi_ctx m = {0, 0, 1};
   if (o->mpi) {
+#ifdef AFSIM_HAVE_MPI
     m.on = 1;
     MPI_Comm_rank(MPI_COMM_WORLD, &m.rank);
     MPI_Comm_size(MPI_COMM_WORLD, &m.size);
     if (m.size == 1) m.on = 0;
+#else
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "this afsim was built without MPI (-DAFSIM_MPI=OFF): no MPI sweeps");
+#endif
   }
   sum->rank = m.rank;
   sum->ranks = m.size;
@@ -469,7 +483,9 @@ afsim_status afsim_sweep_execute(const afsim_sweep_plan *plan, const afsim_sweep
     sm.st = st;
     snprintf(sm.msg, sizeof sm.msg, "%s", e.msg);
   }
+#ifdef AFSIM_HAVE_MPI
   if (m.on) MPI_Bcast(&sm, (int)sizeof sm, MPI_BYTE, 0, MPI_COMM_WORLD);
+#endif
   if (sm.st != AFSIM_OK) {
     root_free(&r);
     return afsim_error_set(err, (afsim_status)sm.st, "%s", sm.msg);
@@ -484,8 +500,11 @@ afsim_status afsim_sweep_execute(const afsim_sweep_plan *plan, const afsim_sweep
     /* still take part, so that no rank waits for this one */
     e.stop = 1;
   }
-  if (m.rank == 0) root_loop(&e, &r, &m, t0);
-  else worker_rank_loop(&e);
+#ifdef AFSIM_HAVE_MPI
+  if (m.rank != 0) worker_rank_loop(&e);
+  else
+#endif
+    root_loop(&e, &r, &m, t0);
   if (threads) engine_stop(&e, threads);
   free(threads);
   if (st != AFSIM_OK) {
