@@ -1,10 +1,12 @@
 # Layering (#12 items 3-6). build_nompi: a tree configured with -DAFSIM_MPI=OFF in a scratch
 # directory, built once (-j2: the command and the unit tests), its unit tests run, MPI refused
-# with a clear error (tests/build_nompi.sh). It builds a second tree (minutes on a shared
-# machine), so it is labelled slow: `ctest -L slow` runs it, `ctest -LE slow` leaves it out.
+# with a clear error (tests/build_nompi.sh). It builds a second tree (minutes: 17 min on the
+# shared 2-core machine under load), so it is label `slow` and configuration `slow`: a plain
+# `ctest` (and `make test`) leaves it out, `ctest -C slow -L slow` runs it.
 if(NOT AFSIM_SANITIZE)
-  add_test(NAME build_nompi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_nompi.sh ${PROJECT_SOURCE_DIR})
-  set_tests_properties(build_nompi PROPERTIES LABELS slow TIMEOUT 1800 RUN_SERIAL TRUE
+  add_test(NAME build_nompi CONFIGURATIONS slow
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_nompi.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(build_nompi PROPERTIES LABELS slow TIMEOUT 2400 RUN_SERIAL TRUE
     ENVIRONMENT "AFSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
 
