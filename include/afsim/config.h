@@ -1,9 +1,10 @@
 /* afsim/config.h - every parameter of a run, read from INI files and --set overrides.
  *
  * One table (src/base/config.c) lists every key: its section, name, type, default,
- * allowed range and a one-line description. Parsing, `--set`, validation, the resolved
- * INI text stored in output files, the HDF5 attributes and `--help` all walk that table,
- * so adding a parameter is one line there plus a field here.
+ * allowed range, a one-line description, for a choice the registry that names its values,
+ * and whether it may change on --resume. Parsing, `--set`, validation, the resolved INI
+ * text stored in output files, the HDF5 attributes and `--help` all walk that table, so
+ * adding a parameter is one line there plus a field here.
  *
  * Keys are written SECTION.KEY (e.g. "model.Pe"); a bare KEY ("Pe") is accepted where
  * exactly one section has it. Names are case-sensitive, as in the paper (Pe, R, AS). */
@@ -61,7 +62,7 @@ typedef struct afsim_time_params {
 
 /* [init] */
 typedef struct afsim_init_params {
-  char type[AFSIM_NAME_LEN]; /* gauss, gauss2, mode, random, file */
+  char type[AFSIM_NAME_LEN]; /* a name of the registry of initial conditions (afsim/init.h) */
   double amp;
   double x0, y0;             /* bump centre (default: centre of the domain) */
   double x1, y1;             /* gauss2: second bump (default: random sites from seed) */
