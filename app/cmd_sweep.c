@@ -1,6 +1,8 @@
 /* afsim sweep: many runs as one command, on threads and (under mpirun) MPI ranks. */
 #include <math.h>
+#ifdef AFSIM_HAVE_MPI /* -DAFSIM_MPI=OFF: cmake/mpi.cmake */
 #include <mpi.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -209,6 +211,11 @@ int cmd_sweep(int argc, char **argv) {
   int use_mpi = getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
   int rank = 0;
   cli_begin("sweep", argc, argv);
+#ifndef AFSIM_HAVE_MPI
+  if (use_mpi)
+    return cli_fail("sweep", AFSIM_ERR_INPUT, "this afsim was built without MPI (-DAFSIM_MPI=OFF): run the sweep "
+                    "without mpirun (--jobs N runs it on threads), or rebuild with MPI");
+#else
   if (use_mpi) {
     int provided;
     MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
@@ -218,6 +225,7 @@ int cmd_sweep(int argc, char **argv) {
       if (!freopen("/dev/null", "w", stdout)) fclose(stdout);
     }
   }
+#endif
   sweep_args *a = calloc(1, sizeof *a);
   int rc = a ? CLI_OK : cli_fail("sweep", AFSIM_ERR_NOMEM, "out of memory");
   if (a) {
@@ -229,6 +237,8 @@ int cmd_sweep(int argc, char **argv) {
     free(a->plot_text);
     free(a);
   }
+#ifdef AFSIM_HAVE_MPI
   if (use_mpi) MPI_Finalize();
+#endif
   return rc;
 }

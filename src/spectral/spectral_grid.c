@@ -18,9 +18,16 @@ void *afsim_spectral_alloc(size_t bytes) {
 }
 void afsim_spectral_dealloc(void *p) { fftw_free(p); }
 
+/* The planners by AFSIM_PLAN_* value: THE list of fftw.planner names. */
+static const char *const planner_names[] = {"estimate", "measure", "patient"};
+
+const char *afsim_spectral_planner_name(int i) {
+  return i >= 0 && i < (int)(sizeof planner_names / sizeof planner_names[0]) ? planner_names[i] : NULL;
+}
+
 unsigned afsim_spectral_planner_flags(const char *name) {
-  if (name && strcmp(name, "measure") == 0) return AFSIM_PLAN_MEASURE;
-  if (name && strcmp(name, "patient") == 0) return AFSIM_PLAN_PATIENT;
+  for (int i = 1; name && afsim_spectral_planner_name(i); i++)
+    if (strcmp(name, planner_names[i]) == 0) return (unsigned)i;
   return AFSIM_PLAN_ESTIMATE;
 }
 
@@ -43,6 +50,25 @@ void afsim_spectral_free(afsim_spectral *sp) {
   fftw_free(sp->ix);
   fftw_free(sp->iy);
   free(sp);
+}
+
+afsim_status afsim_spectral_new(afsim_spectral **out, const afsim_spectral_opts *o, afsim_error *err) {
+  *out = NULL;
+  if (o->dim != 1 && o->dim != 2) return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: dim must be 1 or 2");
+  if (o->nx < 2 || o->nx % 2 || (o->dim == 2 && (o->ny < 2 || o->ny % 2)))
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: grid sizes must be even");
+  if (o->max_batch < 1 || o->max_batch > AFSIM_MAX_BATCH)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "spectral: batch size must be 1..%d", AFSIM_MAX_BATCH);
+  afsim_spectral *sp = calloc(1, sizeof *sp);
+  if (!sp) return afsim_error_set(err, AFSIM_ERR_NOMEM, "spectral: out of memory");
+  sp->dim = o->dim;
+  sp->n[0] = o->nx;
+  sp->n[1] = o->dim == 2 ? o->ny : 1;
+  sp->len[0] = o->lx;
+  sp->len[1] = o->dim == 2 ? o->ly : 1;
+  sp->max_batch = o->max_batch;
+  *out = sp;
+  return AFSIM_OK;
 }
 
 afsim_status afsim_spectral_init_grid(afsim_spectral *sp, const afsim_spectral_opts *o, int row0, int nrows,
