@@ -2,13 +2,18 @@
 #   runs these under AddressSanitizer + UndefinedBehaviorSanitizer.
 # tests/check_*.c: slower numerical checks (whole runs, convergence orders), label "check".
 # tests/cli_*.sh: drive the afsim command (argument 1: the afsim binary, 2: the source tree).
+# tests/testutil.c: the helpers the C tests share (testutil.h), built once and linked into each.
+add_library(afsim_testutil STATIC testutil.c)
+target_include_directories(afsim_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(afsim_testutil PUBLIC afsim)
+
 function(afsim_add_c_tests pattern label timeout)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${pattern})
   foreach(src ${srcs})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-    target_link_libraries(${name} PRIVATE afsim)
+    target_link_libraries(${name} PRIVATE afsim_testutil afsim)
     add_test(NAME ${name} COMMAND ${name} ${PROJECT_SOURCE_DIR})
     set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout}
       ENVIRONMENT "OMP_NUM_THREADS=1;AFSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")

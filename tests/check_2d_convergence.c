@@ -17,59 +17,23 @@ static const double T = 4;
 
 /* A at T (npoints values) from the scheme with step dt or tolerance rtol. */
 static double *solve(const char *scheme, double dt, double rtol, unsigned long *steps) {
-  afsim_config cfg;
-  afsim_config_defaults(&cfg);
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Lx=5", "domain.Ly=4", "domain.Nx=48", "domain.Ny=40",
+                                    "model.Pe=40", "init.amp=0.2", "time.T=4", NULL);
+  afsim_pde *pde = test_pde_of(&cfg);
+  double *u = malloc(afsim_pde_state_len(pde) * sizeof(double));
   afsim_error err;
-  const char *sets[] = {"domain.dim=2", "domain.Lx=5", "domain.Ly=4", "domain.Nx=48", "domain.Ny=40",
-                        "model.Pe=40", "init.amp=0.2", "time.T=4"};
-  for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++) CHECK(afsim_config_set(&cfg, sets[i], &err) == AFSIM_OK);
-  CHECK(afsim_config_finalize(&cfg, &err) == AFSIM_OK);
-  afsim_pde *pde;
-  CHECK(afsim_pde_create(&pde, &cfg, &err) == AFSIM_OK);
-  size_t np = afsim_pde_npoints(pde), len = afsim_pde_state_len(pde);
-  double *u = malloc(len * sizeof(double));
   CHECK(afsim_initial_condition(&cfg, pde, u, &err) == AFSIM_OK);
-  afsim_driver_opts o = {.stepper = afsim_stepper_lookup(scheme), .t0 = 0, .T = T, .dt = dt, .every = T,
-                         .rtol = rtol, .atol = 1e-3 * rtol};
-  afsim_stats st;
-  afsim_status rc = afsim_integrate(afsim_pde_system(pde), u, &o, NULL, &st, NULL, &err);
-  CHECK_MSG(rc == AFSIM_OK, "%s: %s", scheme, err.msg);
-  if (steps) *steps = st.steps;
-  double *A = malloc(2 * np * sizeof(double));
-  afsim_pde_to_physical(pde, u, A, A + np);
+  test_integrate(pde, u, scheme, dt, T, rtol, steps);
+  double *A = test_fields_of(pde, u);
   free(u);
   afsim_pde_free(pde);
   return A;
 }
 
+/* A fixed-step scheme's solution (rtol 1e-6, unused). */
+static double *solve_fixed(const char *scheme, double dt) { return solve(scheme, dt, 1e-6, NULL); }
+
 static size_t npoints(void) { return 48 * 40; }
-
-/* max |a - b| / max |b - 1| */
-static double rel_error(const double *a, const double *b) {
-  double e = 0, s = 0;
-  for (size_t j = 0; j < npoints(); j++) {
-    e = fmax(e, fabs(a[j] - b[j]));
-    s = fmax(s, fabs(b[j] - 1));
-  }
-  return e / s;
-}
-
-static void check_order(const char *scheme, const double *ref, double dt0, int n, double order, double tol) {
-  double err[8];
-  for (int k = 0; k < n; k++) {
-    double dt = dt0 / (1 << k);
-    double *A = solve(scheme, dt, 1e-6, NULL);
-    err[k] = rel_error(A, ref);
-    free(A);
-    printf("%s dt %.5g: error %.4e", scheme, dt, err[k]);
-    if (k) printf("  observed order %.3f", log2(err[k - 1] / err[k]));
-    printf("\n");
-  }
-  for (int k = 1; k < n; k++) {
-    double p = log2(err[k - 1] / err[k]);
-    CHECK_MSG(fabs(p - order) < tol, "%s: order %.3f, expected %.1f +- %.2f", scheme, p, order, tol);
-  }
-}
 
 int main(void) {
   unsigned long steps;
@@ -78,13 +42,13 @@ int main(void) {
   for (size_t j = 0; j < npoints(); j++) size = fmax(size, fabs(ref[j] - 1));
   printf("reference: adaptive rtol 1e-12, %lu steps; pattern size max |A - 1| = %.4f\n", steps, size);
   CHECK(size > 0.1); /* nonlinear regime */
-  check_order("imex-euler", ref, 2e-3, 3, 1.0, 0.1);
-  check_order("etdrk4", ref, 0.04, 3, 4.0, 0.4);
+  test_check_order(solve_fixed, "imex-euler", ref, npoints(), 2e-3, 3, 1.0, 0.1);
+  test_check_order(solve_fixed, "etdrk4", ref, npoints(), 0.04, 3, 4.0, 0.4);
   double prev = 0;
   for (int k = 4; k <= 9; k++) {
     double rtol = pow(10, -k);
     double *A = solve("adaptive", 1e-3, rtol, &steps);
-    double e = rel_error(A, ref);
+    double e = test_rel_error(A, ref, npoints());
     free(A);
     printf("adaptive rtol %.0e: error %.3e (%.2f rtol), %lu steps\n", rtol, e, e / rtol, steps);
     CHECK_MSG(e < 10 * rtol, "adaptive rtol %g: error %g", rtol, e);

@@ -16,40 +16,14 @@
 #include "afsim/run.h"
 #include "testutil.h"
 
-typedef struct collector {
-  double tmin;
-  size_t np, nt, cap;
-  double *kymo;
-} collector;
-
-static afsim_status collect(void *ctx, double t, const double *A, const double *Iv, size_t np, afsim_error *err) {
-  (void)Iv;
-  (void)err;
-  collector *c = ctx;
-  if (t < c->tmin - 1e-9 || c->nt >= c->cap) return AFSIM_OK;
-  memcpy(c->kymo + c->nt * np, A, np * sizeof(double));
-  c->nt++;
-  return AFSIM_OK;
-}
-
-static int configure(afsim_config *cfg, const char *const *sets, size_t n) {
-  afsim_error err;
-  afsim_config_defaults(cfg);
-  for (size_t i = 0; i < n; i++)
-    if (afsim_config_set(cfg, sets[i], &err) != AFSIM_OK) {
-      fprintf(stderr, "%s\n", err.msg);
-      return 0;
-    }
-  return afsim_config_finalize(cfg, &err) == AFSIM_OK;
-}
-
 static void test_frequency(void) {
   const char *sets[] = {"Pe=11.5", "beta=3", "R=1", "alpha=0.1", "L=150", "N=256", "T=800", "output.every=0.25"};
   afsim_config cfg;
-  CHECK(configure(&cfg, sets, sizeof sets / sizeof sets[0]));
-  collector c = {.tmin = 500, .np = 256, .cap = 1300};
-  c.kymo = malloc(c.cap * c.np * sizeof(double));
-  afsim_run_opts ro = {.no_file = 1, .png = "", .on_sample = collect, .sample_ctx = &c};
+  CHECK(test_config_from(&cfg, sets, sizeof sets / sizeof sets[0]));
+  const size_t np = 256;
+  test_collector c = {.tmin = 500, .cap = 1300};
+  c.kymo = malloc(c.cap * np * sizeof(double));
+  afsim_run_opts ro = {.no_file = 1, .png = "", .on_sample = test_collect, .sample_ctx = &c};
   afsim_run_result res;
   afsim_error err;
   afsim_status rc = afsim_simulate(&cfg, &ro, &res, &err);
@@ -60,16 +34,16 @@ static void test_frequency(void) {
     return;
   }
   /* spatial: the selected mode n (an exact k_n = 2 pi n / L) */
-  size_t nk = c.np / 2 + 1;
+  size_t nk = np / 2 + 1;
   double *k = malloc(nk * sizeof(double)), *pk = malloc(nk * sizeof(double));
-  CHECK(afsim_psd_spatial(c.kymo, c.nt, c.np, cfg.domain.L, k, pk, &err) == AFSIM_OK);
+  CHECK(afsim_psd_spatial(c.kymo, c.nt, np, cfg.domain.L, k, pk, &err) == AFSIM_OK);
   double kpeak, ppeak;
   size_t n = afsim_psd_peak(k, pk, nk, 1, &kpeak, &ppeak);
   /* temporal: Welch PSD at the centre */
   size_t site;
-  CHECK(afsim_nearest_site(c.np, cfg.domain.L, 75, &site, &err) == AFSIM_OK);
+  CHECK(afsim_nearest_site(np, cfg.domain.L, 75, &site, &err) == AFSIM_OK);
   double *s = malloc(c.nt * sizeof(double));
-  afsim_kymograph_column(c.kymo, c.nt, c.np, site, s);
+  afsim_kymograph_column(c.kymo, c.nt, np, site, s);
   afsim_welch_opts wo;
   afsim_welch_defaults(&wo);
   wo.segment = 512;
@@ -106,15 +80,10 @@ static void test_frequency(void) {
 static void test_onset(void) {
   const char *sets[] = {"beta=3", "R=1", "alpha=0.1", "L=25.132741228718345", "N=64", "T=1200", "output.every=0.25"};
   afsim_config cfg;
-  CHECK(configure(&cfg, sets, sizeof sets / sizeof sets[0]));
+  CHECK(test_config_from(&cfg, sets, sizeof sets / sizeof sets[0]));
   const double values[] = {11.3, 11.4, 11.5, 11.6, 11.7};
-  afsim_bifurcation_opts o;
-  afsim_bifurcation_defaults(&o);
-  o.key = "Pe";
-  o.values = values;
-  o.nvalues = 5;
+  afsim_bifurcation_opts o = test_vary_pe(values, 5);
   o.transient = 800;
-  o.threads = 2;
   afsim_bifurcation_result res;
   afsim_error err;
   afsim_status rc = afsim_bifurcation_run(&cfg, &o, &res, &err);

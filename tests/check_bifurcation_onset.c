@@ -23,12 +23,7 @@ int main(void) {
   CHECK(cfg.model.R == 1 && cfg.model.beta == 3 && cfg.domain.L == 150 && cfg.time.T == 200);
   double values[13];
   for (int i = 0; i < 13; i++) values[i] = 11 + 0.25 * i;
-  afsim_bifurcation_opts o;
-  afsim_bifurcation_defaults(&o);
-  o.key = "Pe";
-  o.values = values;
-  o.nvalues = 13;
-  o.threads = 2;
+  afsim_bifurcation_opts o = test_vary_pe(values, 13);
   afsim_bifurcation_result res;
   afsim_status rc = afsim_bifurcation_run(&cfg, &o, &res, &err);
   CHECK_MSG(rc == AFSIM_OK, "%s", err.msg);

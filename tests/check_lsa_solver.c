@@ -50,10 +50,9 @@ static double slope(long n, const double *t, const double *y, double *resid) {
 
 /* Run the model of cfg from A0 + eps Re(vA e^{i k.x}), I0 + eps Re(vI e^{i k.x}), with (vA, vI)
  * the eigenvector of the leading eigenvalue of mode (nx, ny), and compare. */
-static void cross_check(const char *what, afsim_config *cfg, int nx, int ny, const char *scheme,
+static void cross_check(const char *what, const afsim_config *cfg, int nx, int ny, const char *scheme,
                         afsim_lsa_class expect) {
   afsim_error err;
-  CHECK_MSG(afsim_config_finalize(cfg, &err) == AFSIM_OK, "%s: %s", what, err.msg);
   /* the analysis: the class of the box, and the leading eigenvalue is that of (nx, ny) */
   afsim_lsa_problem pb;
   afsim_lsa_problem_from_config(&pb, cfg);
@@ -126,53 +125,28 @@ static void cross_check(const char *what, afsim_config *cfg, int nx, int ny, con
   afsim_pde_free(pde);
 }
 
-static void set(afsim_config *cfg, const char *a) {
-  afsim_error err;
-  if (afsim_config_set(cfg, a, &err) != AFSIM_OK) {
-    fprintf(stderr, "%s: %s\n", a, err.msg);
-    exit(1);
-  }
+/* "key=value" into buf (holds 64). */
+static const char *assign(char *buf, const char *key, double value) {
+  snprintf(buf, 64, "%s=%.17g", key, value);
+  return buf;
 }
 
 int main(void) {
-  afsim_config cfg;
-  char buf[64];
+  char L[64], Ly[64];
   /* stable (Fig. 3 top left): Pe = 9, beta = 1.2; L = 2 pi, so k_1 = 1 (a decaying oscillation) */
-  afsim_config_defaults(&cfg);
-  set(&cfg, "Pe=9");
-  set(&cfg, "beta=1.2");
-  snprintf(buf, sizeof buf, "L=%.17g", 2 * M_PI);
-  set(&cfg, buf);
-  set(&cfg, "N=64");
+  afsim_config cfg = test_config_of("Pe=9", "beta=1.2", assign(L, "L", 2 * M_PI), "N=64", NULL);
   cross_check("stable (Pe 9, beta 1.2)", &cfg, 1, 0, "etdrk4", AFSIM_LSA_STABLE);
   /* oscillatory (Fig. 3 top right): Pe = 15, beta = 1.2; L = 2 pi / 1.123 puts the most
    * unstable wavenumber of the continuous analysis on mode 1 */
-  afsim_config_defaults(&cfg);
-  set(&cfg, "Pe=15");
-  set(&cfg, "beta=1.2");
-  snprintf(buf, sizeof buf, "L=%.17g", 2 * M_PI / 1.123);
-  set(&cfg, buf);
-  set(&cfg, "N=64");
+  cfg = test_config_of("Pe=15", "beta=1.2", assign(L, "L", 2 * M_PI / 1.123), "N=64", NULL);
   cross_check("oscillatory (Pe 15, beta 1.2)", &cfg, 1, 0, "etdrk4", AFSIM_LSA_OSCILLATORY);
   /* stationary (Fig. 3 middle right): Pe = 6, beta = 0.7, most unstable k = 1.129 */
-  afsim_config_defaults(&cfg);
-  set(&cfg, "Pe=6");
-  set(&cfg, "beta=0.7");
-  snprintf(buf, sizeof buf, "L=%.17g", 2 * M_PI / 1.129);
-  set(&cfg, buf);
-  set(&cfg, "N=64");
+  cfg = test_config_of("Pe=6", "beta=0.7", assign(L, "L", 2 * M_PI / 1.129), "N=64", NULL);
   cross_check("stationary (Pe 6, beta 0.7)", &cfg, 1, 0, "adaptive", AFSIM_LSA_STATIONARY);
   /* 2D (Sec. 5, the paper's Pe = 80, beta = 3, eps = 3 so kappa = 4): Lx = Ly = 2 pi sqrt(2) / 1.027
    * puts the most unstable |k| on the wave vector (1, 1) */
-  afsim_config_defaults(&cfg);
-  set(&cfg, "domain.dim=2");
-  set(&cfg, "Pe=80");
-  snprintf(buf, sizeof buf, "Lx=%.17g", 2 * M_PI * sqrt(2) / 1.027);
-  set(&cfg, buf);
-  snprintf(buf, sizeof buf, "Ly=%.17g", 2 * M_PI * sqrt(2) / 1.027);
-  set(&cfg, buf);
-  set(&cfg, "Nx=16");
-  set(&cfg, "Ny=16");
+  cfg = test_config_of("domain.dim=2", "Pe=80", assign(L, "Lx", 2 * M_PI * sqrt(2) / 1.027),
+                       assign(Ly, "Ly", 2 * M_PI * sqrt(2) / 1.027), "Nx=16", "Ny=16", NULL);
   cross_check("2D (Pe 80, beta 3, eps 3) (1, 1)", &cfg, 1, 1, "etdrk4", AFSIM_LSA_OSCILLATORY);
   return TEST_SUMMARY();
 }

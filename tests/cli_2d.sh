@@ -4,11 +4,8 @@
 # and the distributed run (mpirun -np 2) against the one-process run.
 # usage: cli_2d.sh AFSIM SRCDIR
 set -u
-AFSIM=$1
-SRC=$2
-TMP=$(mktemp -d "${AFSIM_TEST_TMP:-/tmp}/cli_2d.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
 source "$(dirname "$0")/clitest.sh"
+cli_setup cli_2d "$1" "$2"
 
 SMALL="--set domain.refine=off --set domain.dim=2 --set domain.Nx=32 --set domain.Ny=24 --set domain.Lx=5 --set domain.Ly=4 \
        --set model.Pe=40 --set time.T=2 --set output.every=0.5 --quiet"
@@ -17,14 +14,7 @@ SMALL="--set domain.refine=off --set domain.dim=2 --set domain.Nx=32 --set domai
 for spec in "domain.Nx=7" "domain.Nx=6" "domain.Ny=9" "domain.Ny=4" "domain.Lx=0" "domain.Ly=-1" "model.eps=-1" \
             "domain.Lx=nan" "output.snapshots=abc" "output.snapshots=1,x" "output.snapshots=1,-2" \
             "output.snapshots=1,5" "output.movie=$TMP/no/such/dir/frame"; do
-  out="$TMP/bad.h5"
-  "$AFSIM" run $SMALL --set "$spec" -o "$out" 2>"$TMP/err" >/dev/null
-  rc=$?
-  key=${spec%%=*}
-  check "[ $rc -eq 2 ]" "($spec: exit $rc)"
-  check "[ ! -e '$out' ] && [ ! -e '$out.part' ]" "($spec left a file)"
-  check "[ \$(wc -l < '$TMP/err') -eq 1 ]" "($spec: stderr not one line: $(cat "$TMP/err"))"
-  check "grep -q -- '${key##*.}' '$TMP/err'" "($spec: message does not name the key: $(cat "$TMP/err"))"
+  check_run_refused "$spec" $SMALL
 done
 # 2D-only keys in 1D
 "$AFSIM" run --set domain.N=64 --set time.T=1 --set output.snapshots=0.5 -o "$TMP/bad1.h5" --quiet 2>"$TMP/err"
@@ -68,30 +58,15 @@ check "h5diff -d 1e-2 '$TMP/s_imex-euler.h5' '$TMP/s_adaptive.h5' /A /A >/dev/nu
 # --- blow-up: exit 1, the message names (x, y), the file keeps finite samples ---
 "$AFSIM" run --set domain.dim=2 --set domain.Nx=32 --set domain.Ny=32 --set model.Pe=120 --set init.amp=0.3 \
   --set time.scheme=imex-euler --set time.dt=0.01 --set time.T=50 --quiet -o "$TMP/blow.h5" 2>"$TMP/err"
-rc=$?
-check "[ $rc -eq 1 ]" "(blow-up exit $rc)"
+check_blowup blow-up $? "$TMP/blow.h5"
 check "grep -q '(x, y) = (' '$TMP/err' && grep -qi 'dt' '$TMP/err'" "($(cat "$TMP/err"))"
-check "attr '$TMP/blow.h5' status | grep -q '^failed'"
-check "! h5dump -d /A '$TMP/blow.h5' | grep -qiE 'nan|inf'"
 
 # --- resume equals one uninterrupted run, bit for bit (fixed step) ---
-FIX="$SMALL --set time.scheme=etdrk4 --set time.dt=1e-2"
-"$AFSIM" run $FIX --set time.T=2 -o "$TMP/full.h5"
-"$AFSIM" run $FIX --set time.T=1 -o "$TMP/part.h5"
-"$AFSIM" run --resume "$TMP/part.h5" --set time.T=2 --quiet
-check "[ $? -eq 0 ]"
-for d in /t /A /I; do
-  check "h5diff '$TMP/full.h5' '$TMP/part.h5' $d $d >/dev/null" "(resume differs in $d)"
-done
+check_resume etdrk4 1 2 $SMALL --set time.scheme=etdrk4 --set time.dt=1e-2
 
 # --- SIGINT: closed as interrupted, exit 130, then resumable to a later T ---
-"$AFSIM" run --set domain.dim=2 --set domain.Nx=128 --set domain.Ny=128 --set model.Pe=40 --set time.T=100000 \
-  --quiet --force -o "$TMP/int.h5" &
-pid=$!
-sleep 2
-kill -INT $pid
-wait $pid
-rc=$?
+signal_after 2 INT "$AFSIM" run --set domain.dim=2 --set domain.Nx=128 --set domain.Ny=128 --set model.Pe=40 \
+  --set time.T=100000 --quiet --force -o "$TMP/int.h5"
 check "[ $rc -eq 130 ]" "(SIGINT exit $rc)"
 check "[ -e '$TMP/int.h5' ] && [ \"\$(attr '$TMP/int.h5' status)\" = interrupted ]"
 t_end=$(attr "$TMP/int.h5" t_end)

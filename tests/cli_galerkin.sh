@@ -4,22 +4,16 @@
 # (exit 1, regime "diverged"), --pde, and the example files' comment commands.
 # usage: cli_galerkin.sh AFSIM SRCDIR
 set -u
-AFSIM=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$2
-TMP=$(mktemp -d "${AFSIM_TEST_TMP:-/tmp}/cli_galerkin.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
 source "$(dirname "$0")/clitest.sh"
+cli_setup cli_galerkin "$1" "$2"
 
 # --- bad input: exit 2, one line on stderr naming the problem, no file ---
 while IFS='|' read -r args word; do
   out="$TMP/bad.h5"
   # shellcheck disable=SC2086
   "$AFSIM" galerkin $args -o "$out" --png-prefix "$TMP/badfig" >/dev/null 2>"$TMP/err"
-  rc=$?
-  check "[ $rc -eq 2 ]" "($args: exit $rc)"
-  check "[ ! -e '$out' ] && [ ! -e '$out.part' ] && ! ls '$TMP'/badfig* >/dev/null 2>&1" "($args left a file)"
-  check "[ \$(wc -l < '$TMP/err') -eq 1 ]" "($args: stderr not one line: $(cat "$TMP/err"))"
-  check "grep -q -- '$word' '$TMP/err'" "($args: message lacks '$word': $(cat "$TMP/err"))"
+  check_refused "$args" $? "$TMP/err" "$out" "$word"
+  check "! ls '$TMP'/badfig* >/dev/null 2>&1" "($args left a figure)"
 done <<'EOF'
 --modes 0|1..64
 --modes 65|1..64
@@ -112,13 +106,8 @@ check "attr '$TMP/d.h5' status | grep -q '^failed: ' && [ \"\$(attr '$TMP/d.h5' 
 check "is_png '$TMP/d_timeseries.png'" "(no figure of the blown-up run)"
 
 # --- SIGINT: the run stops cleanly, exit 130, the file is closed as interrupted ---
-"$AFSIM" galerkin --modes 64 --mean --set model.Pe=11 --set model.beta=2 --set domain.L=25 --set time.T=1e6 \
-  -o "$TMP/int.h5" --quiet 2>"$TMP/err" &
-pid=$!
-sleep 1
-kill -INT $pid
-wait $pid
-rc=$?
+signal_after 1 INT "$AFSIM" galerkin --modes 64 --mean --set model.Pe=11 --set model.beta=2 --set domain.L=25 \
+  --set time.T=1e6 -o "$TMP/int.h5" --quiet 2>"$TMP/err"
 check "[ $rc -eq 130 ]" "(SIGINT: exit $rc)"
 check "[ -e '$TMP/int.h5' ] && [ \"\$(attr '$TMP/int.h5' status)\" = interrupted ]"
 check "grep -q interrupted '$TMP/err'"

@@ -8,11 +8,8 @@
 # Also: mpirun as root works with the variables the README gives, and with --allow-run-as-root.
 # usage: cli_readme.sh AFSIM SRCDIR
 set -u
-AFSIM=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d "${AFSIM_TEST_TMP:-/tmp}/cli_readme.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
 source "$(dirname "$0")/clitest.sh"
+cli_setup cli_readme "$1" "$2"
 
 mkdir -p "$TMP/build"
 ln -s "$AFSIM" "$TMP/build/afsim"

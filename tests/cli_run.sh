@@ -2,11 +2,8 @@
 # afsim run from the command line: bad input, determinism, resume, blow-up, signals.
 # usage: cli_run.sh AFSIM SRCDIR
 set -u
-AFSIM=$1
-SRC=$2
-TMP=$(mktemp -d "${AFSIM_TEST_TMP:-/tmp}/cli_run.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
 source "$(dirname "$0")/clitest.sh"
+cli_setup cli_run "$1" "$2"
 
 SMALL="--set domain.N=64 --set domain.L=20 --set time.T=4 --set output.every=0.5 --quiet"
 
@@ -14,14 +11,7 @@ SMALL="--set domain.N=64 --set domain.L=20 --set time.T=4 --set output.every=0.5
 for spec in "model.alpha=0" "model.alpha=-1" "domain.L=0" "domain.N=7" "domain.N=6" "time.T=-1" "time.dt=0" \
             "time.rtol=0" "output.every=0" "init.amp=-1" "model.Pe=nan" "model.Pe=inf" "model.nope=1" \
             "nosuch.key=1" "domain.N=abc" "time.scheme=euler"; do
-  out="$TMP/bad.h5"
-  "$AFSIM" run $SMALL --set "$spec" -o "$out" 2>"$TMP/err" >/dev/null
-  rc=$?
-  key=${spec%%=*}
-  check "[ $rc -eq 2 ]" "($spec: exit $rc)"
-  check "[ ! -e '$out' ] && [ ! -e '$out.part' ]" "($spec left a file)"
-  check "[ \$(wc -l < '$TMP/err') -eq 1 ]" "($spec: stderr not one line: $(cat "$TMP/err"))"
-  check "grep -q -- '${key##*.}' '$TMP/err'" "($spec: message does not name the key: $(cat "$TMP/err"))"
+  check_run_refused "$spec" $SMALL
 done
 "$AFSIM" run "$TMP/missing.ini" -o "$TMP/m.h5" 2>"$TMP/err"; check "[ $? -eq 2 ] && grep -q missing.ini '$TMP/err'"
 printf '[model]\nPe = 18\nfoo = 1\n' > "$TMP/bad.ini"
@@ -65,14 +55,8 @@ check "h5diff '$TMP/a.h5' '$TMP/b.h5' /A /A >/dev/null && h5diff '$TMP/a.h5' '$T
 # --- resume equals one uninterrupted run, bit for bit, for fixed-step schemes ---
 for scheme in imex-euler etdrk4; do
   dt=1e-3; [ $scheme = etdrk4 ] && dt=1e-2
-  FIX="--set domain.N=64 --set domain.L=20 --set output.every=0.5 --set time.scheme=$scheme --set time.dt=$dt --quiet"
-  "$AFSIM" run $FIX --set time.T=4 -o "$TMP/full_$scheme.h5"
-  "$AFSIM" run $FIX --set time.T=2 -o "$TMP/part_$scheme.h5"
-  "$AFSIM" run --resume "$TMP/part_$scheme.h5" --set time.T=4 --quiet
-  check "[ $? -eq 0 ]"
-  for d in /t /A /I; do
-    check "h5diff '$TMP/full_$scheme.h5' '$TMP/part_$scheme.h5' $d $d >/dev/null" "($scheme resume differs in $d)"
-  done
+  check_resume $scheme 2 4 --set domain.N=64 --set domain.L=20 --set output.every=0.5 --set time.scheme=$scheme \
+    --set time.dt=$dt --quiet
 done
 # resume may not change the model
 "$AFSIM" run --resume "$TMP/part_etdrk4.h5" --set time.T=5 --set model.Pe=20 --quiet 2>"$TMP/err"
@@ -81,43 +65,24 @@ check "[ $? -eq 2 ] && grep -q 'model.Pe' '$TMP/err'"
 # --- blow-up: exit 1, readable file, every stored sample finite, status failed ---
 "$AFSIM" run --set model.Pe=48 --set domain.N=256 --set time.scheme=imex-euler --set time.dt=1e-3 \
   --set time.T=200 --quiet -o "$TMP/blow.h5" 2>"$TMP/err"
-rc=$?
-check "[ $rc -eq 1 ]" "(blow-up exit $rc)"
+check_blowup blow-up $? "$TMP/blow.h5"
 check "[ -e '$TMP/blow.h5' ] && [ ! -e '$TMP/blow.h5.part' ]"
 check "grep -q 't = ' '$TMP/err' && grep -qi 'dt' '$TMP/err'" "($(cat "$TMP/err"))"
-check "attr '$TMP/blow.h5' status | grep -q '^failed'"
-check "! h5dump -d /A '$TMP/blow.h5' | grep -qiE 'nan|inf'"
 check "h5dump -d /t '$TMP/blow.h5' | grep -q 'DATASPACE'"
 
 # --- SIGINT: the file is closed with status interrupted, exit 130; then resumable ---
-"$AFSIM" run --set domain.N=64 --set domain.L=20 --set time.T=100000 --quiet -o "$TMP/int.h5" &
-pid=$!
-sleep 2
-kill -INT $pid
-wait $pid
-rc=$?
+LONG="--set domain.N=64 --set domain.L=20 --set time.T=100000 --quiet"
+signal_after 2 INT "$AFSIM" run $LONG -o "$TMP/int.h5"
 check "[ $rc -eq 130 ]" "(SIGINT exit $rc)"
 check "[ -e '$TMP/int.h5' ] && [ \"\$(attr '$TMP/int.h5' status)\" = interrupted ]"
-"$AFSIM" run --set domain.N=64 --set domain.L=20 --set time.T=100000 --quiet -o "$TMP/term.h5" &
-pid=$!
-sleep 2
-kill -TERM $pid
-wait $pid
-check "[ $? -eq 143 ]"
+signal_after 2 TERM "$AFSIM" run $LONG -o "$TMP/term.h5"
+check "[ $rc -eq 143 ]" "(SIGTERM exit $rc)"
 
 # --- kill -9: samples survive under the temporary name, and --resume continues them ---
-"$AFSIM" run --set domain.N=64 --set domain.L=20 --set time.T=100000 --set output.every=0.01 --quiet --force -o "$TMP/k.h5" &
-pid=$!
-sleep 4
-kill -KILL $pid
-wait $pid 2>/dev/null
+signal_after 4 KILL "$AFSIM" run $LONG --set output.every=0.01 --force -o "$TMP/k.h5"
 check "[ ! -e '$TMP/k.h5' ] && [ -e '$TMP/k.h5.part' ]"
-"$AFSIM" run --resume "$TMP/k.h5" --set time.T=100000 --quiet --force 2>"$TMP/err" &
-pid=$!
-sleep 1
-kill -INT $pid
-wait $pid
-check "[ $? -eq 130 ] && [ -e '$TMP/k.h5' ] && [ ! -e '$TMP/k.h5.part' ]" "(resume of a killed run: $(cat "$TMP/err"))"
+signal_after 1 INT "$AFSIM" run --resume "$TMP/k.h5" --set time.T=100000 --quiet --force 2>"$TMP/err"
+check "[ $rc -eq 130 ] && [ -e '$TMP/k.h5' ] && [ ! -e '$TMP/k.h5.part' ]" "(resume of a killed run: $(cat "$TMP/err"))"
 check "[ \"\$(attr '$TMP/k.h5' status)\" = interrupted ]"
 check "h5dump -d /t '$TMP/k.h5' | grep -q 'DATASPACE'"
 # continue the interrupted run to a T just past it: the sampling grid is intact (one sample

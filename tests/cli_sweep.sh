@@ -4,10 +4,8 @@
 # blowing-up run recorded as failed, figures and kept run files.
 # usage: cli_sweep.sh AFSIM SRCDIR
 set -u
-AFSIM=$1
-TMP=$(mktemp -d "${AFSIM_TEST_TMP:-/tmp}/cli_sweep.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
 source "$(dirname "$0")/clitest.sh"
+cli_setup cli_sweep "$1" "$2"
 json() { sed -n "s/.*\"$2\": \([^,}]*\).*/\1/p" "$1"; }
 # the runs table without its wall and CPU times (the columns that differ between executions)
 table() {
@@ -26,11 +24,8 @@ while IFS='|' read -r args word; do
   i=$((i + 1))
   out="$TMP/bad$i.h5"
   eval "\"$AFSIM\" sweep $TINY $args -o '$out'" >/dev/null 2>"$TMP/err"
-  rc=$?
-  check "[ $rc -eq 2 ]" "(bad spec $i '$args': exit $rc)"
-  check "[ ! -e '$out' ] && [ ! -e '$out.journal' ] && [ ! -e '$out.part' ]" "(bad spec $i left a file)"
-  check "[ \$(wc -l < '$TMP/err') -eq 1 ]" "(bad spec $i: stderr not one line: $(cat "$TMP/err"))"
-  check "grep -q -- '$word' '$TMP/err'" "(bad spec $i: message lacks '$word': $(cat "$TMP/err"))"
+  check_refused "bad spec $i '$args'" $? "$TMP/err" "$out" "$word"
+  check "[ ! -e '$out.journal' ]" "(bad spec $i left a journal)"
 done <<'EOF'
 --vary model.nokey=1,2|nokey
 --vary Pe=|empty

@@ -63,17 +63,10 @@ static void test_fit(void) {
 static void test_run(void) {
   afsim_config cfg;
   afsim_error err;
-  afsim_config_defaults(&cfg);
   const char *sets[] = {"beta=3", "R=1", "alpha=0.1", "L=25.132741228718345", "N=32", "T=20", "output.every=0.5"};
-  for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++) CHECK(afsim_config_set(&cfg, sets[i], &err) == AFSIM_OK);
-  CHECK(afsim_config_finalize(&cfg, &err) == AFSIM_OK);
+  CHECK(test_config_from(&cfg, sets, sizeof sets / sizeof sets[0]));
   const double values[3] = {10, 11.5, 12};
-  afsim_bifurcation_opts o;
-  afsim_bifurcation_defaults(&o);
-  o.key = "Pe";
-  o.values = values;
-  o.nvalues = 3;
-  o.threads = 2;
+  afsim_bifurcation_opts o = test_vary_pe(values, 3);
   afsim_bifurcation_result res;
   CHECK(afsim_bifurcation_run(&cfg, &o, &res, &err) == AFSIM_OK);
   CHECK(res.npoints == 3 && res.points[1].value == 11.5);

@@ -145,6 +145,18 @@ static void test_classify(void) {
   (void)mixed_seen;
 }
 
+/* 1 if pb with param just below (value - 1e-8) is of class below and just above (value + 1e-8) of class above. */
+static int classes_across(const afsim_lsa_problem *pb, afsim_lsa_param param, double value, afsim_lsa_class below,
+                          afsim_lsa_class above) {
+  afsim_lsa_problem w = *pb;
+  afsim_lsa_point lo, hi;
+  afsim_lsa_set(&w, param, value - 1e-8);
+  afsim_lsa_classify(&w, &lo);
+  afsim_lsa_set(&w, param, value + 1e-8);
+  afsim_lsa_classify(&w, &hi);
+  return lo.cls == below && hi.cls == above;
+}
+
 static void test_onset_and_boundary(void) {
   /* the bisection boundary from Pe = 0 is the exact onset min over modes of the per-mode onsets */
   const double betas[] = {0.3, 0.5, 0.7, 0.9, 0.99, 1.1, 1.5, 2, 3, 5};
@@ -197,35 +209,19 @@ static void test_onset_and_boundary(void) {
   afsim_error err;
   CHECK(afsim_lsa_find_boundary(&pb, &s, &bd, &err) == AFSIM_OK);
   CHECK(bd.stationary_above && bd.oscillatory_to_stationary > 55 && bd.oscillatory_to_stationary < 70);
-  afsim_lsa_point lo, hi;
-  afsim_lsa_problem w = pb;
-  w.model.Pe = bd.oscillatory_to_stationary - 1e-8;
-  afsim_lsa_classify(&w, &lo);
-  w.model.Pe = bd.oscillatory_to_stationary + 1e-8;
-  afsim_lsa_classify(&w, &hi);
-  CHECK(lo.cls == AFSIM_LSA_OSCILLATORY && hi.cls == AFSIM_LSA_STATIONARY);
+  CHECK(classes_across(&pb, AFSIM_LSA_PE, bd.oscillatory_to_stationary, AFSIM_LSA_OSCILLATORY, AFSIM_LSA_STATIONARY));
   /* the same boundary when scanning down (from > to is refused; a reversed variable is not needed):
    * varying beta downward at Pe = 6: stable at 1.1, stationary at 0.7 (Fig. 3, middle row) */
   afsim_lsa_problem pbb = paper_problem(6, 1, 1);
   afsim_lsa_search sb = {.param = AFSIM_LSA_BETA, .from = 0.7, .to = 1.1};
   CHECK(afsim_lsa_find_boundary(&pbb, &sb, &bd, &err) == AFSIM_OK);
   CHECK(!bd.unstable_above && bd.first_unstable_class == AFSIM_LSA_STATIONARY);
-  w = pbb;
-  w.model.beta = bd.stable_to_unstable - 1e-8;
-  afsim_lsa_classify(&w, &lo);
-  w.model.beta = bd.stable_to_unstable + 1e-8;
-  afsim_lsa_classify(&w, &hi);
-  CHECK(lo.cls == AFSIM_LSA_STATIONARY && hi.cls == AFSIM_LSA_STABLE);
+  CHECK(classes_across(&pbb, AFSIM_LSA_BETA, bd.stable_to_unstable, AFSIM_LSA_STATIONARY, AFSIM_LSA_STABLE));
   /* a coarse scan whose one interval holds stable -> oscillatory -> stationary still finds both */
   s.scan = 1;
   CHECK(afsim_lsa_find_boundary(&pb, &s, &bd, &err) == AFSIM_OK);
   CHECK(fabs(bd.stable_to_unstable - onset) <= 5e-9 && isfinite(bd.oscillatory_to_stationary));
-  w = pb;
-  w.model.Pe = bd.oscillatory_to_stationary - 1e-8;
-  afsim_lsa_classify(&w, &lo);
-  w.model.Pe = bd.oscillatory_to_stationary + 1e-8;
-  afsim_lsa_classify(&w, &hi);
-  CHECK(lo.cls == AFSIM_LSA_OSCILLATORY && hi.cls == AFSIM_LSA_STATIONARY);
+  CHECK(classes_across(&pb, AFSIM_LSA_PE, bd.oscillatory_to_stationary, AFSIM_LSA_OSCILLATORY, AFSIM_LSA_STATIONARY));
 }
 
 static void test_fit_and_continuation(void) {

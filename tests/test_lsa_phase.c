@@ -17,6 +17,18 @@ static int file_size(const char *p) {
   return stat(p, &sb) == 0 ? (int)sb.st_size : -1;
 }
 
+/* The rank of dataset name in f (-1 if it cannot be opened); its extents into dims (rank <= 3). */
+static int dataset_dims(hid_t f, const char *name, hsize_t dims[3]) {
+  hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  if (d < 0) return -1;
+  hid_t sp = H5Dget_space(d);
+  int rank = H5Sget_simple_extent_ndims(sp);
+  if (rank >= 0 && rank <= 3) H5Sget_simple_extent_dims(sp, dims, NULL);
+  H5Sclose(sp);
+  H5Dclose(d);
+  return rank;
+}
+
 static void base(afsim_config *cfg, afsim_lsa_problem *pb) {
   afsim_error err;
   afsim_config_defaults(cfg);
@@ -83,12 +95,10 @@ static void test_phase(void) {
   hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   CHECK(f >= 0);
   if (f >= 0) {
-    hid_t d = H5Dopen2(f, "class", H5P_DEFAULT);
-    hid_t sp = H5Dget_space(d);
-    hsize_t dims[2];
-    CHECK(H5Sget_simple_extent_ndims(sp) == 2);
-    H5Sget_simple_extent_dims(sp, dims, NULL);
+    hsize_t dims[3];
+    CHECK(dataset_dims(f, "class", dims) == 2);
     CHECK(dims[0] == 21 && dims[1] == 41);
+    hid_t d = H5Dopen2(f, "class", H5P_DEFAULT);
     hid_t t = H5Dget_type(d);
     CHECK(H5Tget_size(t) == 1 && H5Tget_class(t) == H5T_INTEGER && H5Tget_sign(t) == H5T_SGN_2);
     signed char *cls = malloc(21 * 41);
@@ -96,7 +106,6 @@ static void test_phase(void) {
     CHECK(memcmp(cls, ph->cls, 21 * 41) == 0);
     free(cls);
     H5Tclose(t);
-    H5Sclose(sp);
     H5Dclose(d);
     const char *names[] = {"growth", "frequency", "x", "y", "mixed", "boundary/col_stable_unstable",
                            "boundary/row_oscillatory_stationary"};
@@ -169,14 +178,9 @@ static void test_dispersion_and_boundary_files(void) {
   hid_t fh = H5Fopen(h5, H5F_ACC_RDONLY, H5P_DEFAULT);
   CHECK(fh >= 0);
   if (fh >= 0) {
-    hid_t d = H5Dopen2(fh, "re", H5P_DEFAULT);
-    hid_t sp = H5Dget_space(d);
     hsize_t dims[3];
-    CHECK(H5Sget_simple_extent_ndims(sp) == 3);
-    H5Sget_simple_extent_dims(sp, dims, NULL);
+    CHECK(dataset_dims(fh, "re", dims) == 3);
     CHECK(dims[0] == 2 && dims[1] == 143 && dims[2] == 2);
-    H5Sclose(sp);
-    H5Dclose(d);
     H5Fclose(fh);
   }
   CHECK(afsim_lsa_dispersion_write(1, pbs, &cfg, "x.txt", &err) == AFSIM_ERR_INPUT);

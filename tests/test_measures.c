@@ -66,17 +66,9 @@ static double *standing_wave(size_t nt, size_t np, int mode, double dt, double f
 }
 
 static void window(afsim_analysis *a, double *kymo, size_t nt, size_t np, double dt, double L, double *series) {
-  memset(a, 0, sizeof *a);
-  a->borrowed = 1;
-  a->kymo = kymo;
-  a->nt = nt;
-  a->np = np;
-  a->dt = dt;
-  a->length = L;
-  a->lyapunov = NAN;
-  a->site = 0;
   afsim_kymograph_column(kymo, nt, np, 0, series);
-  a->series_A = series;
+  *a = (afsim_analysis){.borrowed = 1, .kymo = kymo, .nt = nt, .np = np, .dt = dt, .length = L, .lyapunov = NAN,
+                        .site = 0, .series_A = series};
 }
 
 static void test_window(void) {

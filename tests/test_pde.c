@@ -195,30 +195,6 @@ static void test_velocity_equation(void) {
 }
 
 /* Conservation: the integral of I is constant; d/dt int A = R int A (1 - A). */
-typedef struct cons_log { double t[512], mA[512], mI[512], mg[512]; int n; afsim_pde *pde; double R; } cons_log;
-
-static afsim_status cons_sample(void *ctx, double t, long idx, const double *u, const afsim_stats *st,
-                                afsim_error *err) {
-  (void)idx;
-  (void)st;
-  (void)err;
-  cons_log *c = ctx;
-  size_t np = afsim_pde_npoints(c->pde);
-  double *A = malloc(2 * np * sizeof(double));
-  afsim_pde_to_physical(c->pde, u, A, A + np);
-  double g = 0;
-  for (size_t j = 0; j < np; j++) g += c->R * A[j] * (1 - A[j]);
-  free(A);
-  if (c->n < 512) {
-    c->t[c->n] = t;
-    c->mA[c->n] = afsim_pde_mean(c->pde, u, 0);
-    c->mI[c->n] = afsim_pde_mean(c->pde, u, 1);
-    c->mg[c->n] = g / np;
-    c->n++;
-  }
-  return AFSIM_OK;
-}
-
 static void test_conservation(void) {
   afsim_config cfg = base_config(18, 3, 30, 128);
   afsim_pde *pde;
@@ -235,23 +211,7 @@ static void test_conservation(void) {
   }
   afsim_pde_from_physical(pde, A, A + np, u);
   free(A);
-  cons_log c = {.n = 0, .pde = pde, .R = cfg.model.R};
-  afsim_driver_opts o = {.stepper = afsim_stepper_lookup("adaptive"), .t0 = 0, .T = 4, .dt = 1e-3, .every = 0.02,
-                         .rtol = 1e-10, .atol = 1e-14, .sample_at_start = 1};
-  afsim_observer obs = {.ctx = &c, .sample = cons_sample};
-  afsim_stats st;
-  CHECK(afsim_integrate(afsim_pde_system(pde), u, &o, &obs, &st, NULL, &err) == AFSIM_OK);
-  CHECK(c.n == 201);
-  double drift = 0;
-  for (int k = 0; k < c.n; k++) drift = fmax(drift, fabs(c.mI[k] - c.mI[0]) / c.mI[0]);
-  /* d/dt mean A = mean R A (1 - A): Simpson's rule over the samples */
-  double integral = 0;
-  for (int k = 0; k + 2 < c.n; k += 2) integral += (c.t[k + 2] - c.t[k]) / 6 * (c.mg[k] + 4 * c.mg[k + 1] + c.mg[k + 2]);
-  double change = c.mA[c.n - 1] - c.mA[0];
-  printf("conservation: I drift %.3e; mean A change %.9e vs integral of growth %.9e\n", drift, change, integral);
-  CHECK(drift < 1e-12);
-  CHECK(fabs(change) > 1e-4); /* the test is not vacuous */
-  CHECK_CLOSE(change, integral, 1e-8);
+  test_check_conservation(pde, u, cfg.model.R, 4, 201, "conservation");
   free(u);
   afsim_pde_free(pde);
 }

@@ -12,7 +12,6 @@
  *  - the watchdog names (x, y) of a singular point. */
 #include <complex.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -23,38 +22,6 @@
 #include "afsim/run.h"
 #include "expm2.h"
 #include "testutil.h"
-
-/* A finalized configuration from "key=value" assignments (NULL-terminated). */
-static afsim_config config_of(const char *first, ...) {
-  afsim_config cfg;
-  afsim_config_defaults(&cfg);
-  afsim_error err;
-  va_list ap;
-  va_start(ap, first);
-  for (const char *s = first; s; s = va_arg(ap, const char *)) CHECK_MSG(afsim_config_set(&cfg, s, &err) == AFSIM_OK, "%s", err.msg);
-  va_end(ap);
-  CHECK_MSG(afsim_config_finalize(&cfg, &err) == AFSIM_OK, "%s", err.msg);
-  return cfg;
-}
-
-static afsim_pde *make_pde(const afsim_config *cfg) {
-  afsim_pde *pde = NULL;
-  afsim_error err;
-  afsim_status rc = afsim_pde_create(&pde, cfg, &err);
-  CHECK_MSG(rc == AFSIM_OK, "%s", err.msg);
-  if (rc != AFSIM_OK) exit(1);
-  return pde;
-}
-
-static afsim_status integrate(afsim_pde *pde, double *u, const char *scheme, double dt, double T, double rtol) {
-  afsim_driver_opts o = {.stepper = afsim_stepper_lookup(scheme), .t0 = 0, .T = T, .dt = dt, .every = T,
-                         .rtol = rtol, .atol = 1e-3 * rtol};
-  afsim_stats st;
-  afsim_error err;
-  afsim_status rc = afsim_integrate(afsim_pde_system(pde), u, &o, NULL, &st, NULL, &err);
-  CHECK_MSG(rc == AFSIM_OK, "%s: %s", scheme, err.msg);
-  return rc;
-}
 
 /* Eqs. (22)-(23) for the mode with derivative wavenumbers (kx, ky):
  *   -(kappa kx^2 + ky^2) U - eps kx ky V + i kx Pe F = U
@@ -80,9 +47,9 @@ static void solve_2x2(double kx, double ky, double eps, double Pe, double comple
 /* The velocity afsim computes satisfies both force balances for a random f, equals the
  * Cramer solution of the 2x2 system, and that solution equals the closed form. */
 static void test_velocity_2x2(void) {
-  afsim_config cfg = config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=24", "domain.Lx=5", "domain.Ly=7",
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=24", "domain.Lx=5", "domain.Ly=7",
                                "model.Pe=40", "model.eps=3", NULL);
-  afsim_pde *pde = make_pde(&cfg);
+  afsim_pde *pde = test_pde_of(&cfg);
   afsim_spectral *sp = afsim_pde_spectral(pde);
   size_t np = afsim_pde_npoints(pde), nm = afsim_spectral_nmodes(sp), len = afsim_pde_state_len(pde);
   double *A = malloc(2 * np * sizeof(double)), *Iv = A + np, *u = malloc(len * sizeof(double));
@@ -133,9 +100,9 @@ static void test_velocity_2x2(void) {
 /* Linear stress and A = 1 + e cos(theta), theta = kx x + ky y: f = ca A + ci I and
  * v = -Pe ca e k sin(theta) / (1 + kappa |k|^2) in closed form (physical space). */
 static void test_velocity_plane_wave(void) {
-  afsim_config cfg = config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=16", "domain.Lx=6", "domain.Ly=4",
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=16", "domain.Lx=6", "domain.Ly=4",
                                "model.Pe=25", "model.eps=3", "model.stress=linear", NULL);
-  afsim_pde *pde = make_pde(&cfg);
+  afsim_pde *pde = test_pde_of(&cfg);
   size_t np = afsim_pde_npoints(pde), len = afsim_pde_state_len(pde);
   double *A = malloc(2 * np * sizeof(double)), *Iv = A + np, *u = malloc(len * sizeof(double));
   double *vel = malloc(2 * np * sizeof(double));
@@ -193,14 +160,14 @@ static void mms2_forcing(void *ctx, double t, size_t np, const double *x, const 
 }
 
 static void test_manufactured(void) {
-  afsim_config cfg = config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=32", "domain.Lx=6", "domain.Ly=5",
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=32", "domain.Lx=6", "domain.Ly=5",
                                "model.Pe=30", "model.eps=3", "model.stress=linear", NULL);
   double Lx = 6, Ly = 5;
   mms2 m = {.k1 = {2 * M_PI * 2 / Lx, 2 * M_PI * 1 / Ly}, .k2 = {2 * M_PI * 1 / Lx, -2 * M_PI * 2 / Ly},
             .e1 = 0.2, .e2 = 0.15, .w1 = 0.7, .w2 = 1.3, .Pe = cfg.model.Pe,
             .ca = (1 + cfg.model.beta) / cfg.model.AS, .ci = (1 - cfg.model.beta) / cfg.model.IS, .R = cfg.model.R,
             .alpha = cfg.model.alpha, .kappa = 1 + cfg.model.eps};
-  afsim_pde *pde = make_pde(&cfg);
+  afsim_pde *pde = test_pde_of(&cfg);
   afsim_pde_set_forcing(pde, mms2_forcing, &m);
   size_t np = afsim_pde_npoints(pde), len = afsim_pde_state_len(pde);
   double *A = malloc(2 * np * sizeof(double)), *u = malloc(len * sizeof(double));
@@ -211,7 +178,7 @@ static void test_manufactured(void) {
   }
   afsim_pde_from_physical(pde, A, A + np, u);
   const double T = 2;
-  integrate(pde, u, "adaptive", 1e-3, T, 1e-10);
+  test_integrate(pde, u, "adaptive", 1e-3, T, 1e-10, NULL);
   afsim_pde_to_physical(pde, u, A, A + np);
   double emax = 0;
   for (size_t j = 0; j < np; j++) {
@@ -236,14 +203,14 @@ static void test_reduces_to_1d(const char *scheme, double dt, int axis) {
   snprintf(nbuf, sizeof nbuf, "domain.N=%d", N);
   snprintf(dtbuf, sizeof dtbuf, "time.dt=%g", dt);
   snprintf(sbuf, sizeof sbuf, "time.scheme=%s", scheme);
-  afsim_config c1 = config_of(lbuf, nbuf, dtbuf, sbuf, "model.Pe=18", NULL);
+  afsim_config c1 = test_config_of(lbuf, nbuf, dtbuf, sbuf, "model.Pe=18", NULL);
   char lx[64], ly[64], nx[64], ny[64];
   snprintf(lx, sizeof lx, "domain.Lx=%g", axis == 0 ? L : 3.0);
   snprintf(ly, sizeof ly, "domain.Ly=%g", axis == 0 ? 3.0 : L);
   snprintf(nx, sizeof nx, "domain.Nx=%d", axis == 0 ? N : 8);
   snprintf(ny, sizeof ny, "domain.Ny=%d", axis == 0 ? 8 : N);
-  afsim_config c2 = config_of("domain.dim=2", lx, ly, nx, ny, dtbuf, sbuf, "model.Pe=18", "model.eps=0", NULL);
-  afsim_pde *p1 = make_pde(&c1), *p2 = make_pde(&c2);
+  afsim_config c2 = test_config_of("domain.dim=2", lx, ly, nx, ny, dtbuf, sbuf, "model.Pe=18", "model.eps=0", NULL);
+  afsim_pde *p1 = test_pde_of(&c1), *p2 = test_pde_of(&c2);
   size_t n1 = afsim_pde_npoints(p1), n2 = afsim_pde_npoints(p2);
   double *a1 = malloc(2 * n1 * sizeof(double)), *a2 = malloc(2 * n2 * sizeof(double));
   double *u1 = malloc(afsim_pde_state_len(p1) * sizeof(double)), *u2 = malloc(afsim_pde_state_len(p2) * sizeof(double));
@@ -259,8 +226,8 @@ static void test_reduces_to_1d(const char *scheme, double dt, int axis) {
   }
   afsim_pde_from_physical(p1, a1, a1 + n1, u1);
   afsim_pde_from_physical(p2, a2, a2 + n2, u2);
-  integrate(p1, u1, scheme, dt, T, 1e-8);
-  integrate(p2, u2, scheme, dt, T, 1e-8);
+  test_integrate(p1, u1, scheme, dt, T, 1e-8, NULL);
+  test_integrate(p2, u2, scheme, dt, T, 1e-8, NULL);
   afsim_pde_to_physical(p1, u1, a1, a1 + n1);
   afsim_pde_to_physical(p2, u2, a2, a2 + n2);
   double diff = 0, dev = 0;
@@ -291,7 +258,7 @@ static void test_plane_wave(double Pe, double beta, double Lx, double Ly, int n,
   snprintf(b4, sizeof b4, "model.beta=%g", beta);
   snprintf(b2, sizeof b2, "domain.Lx=%g", Lx);
   snprintf(b3, sizeof b3, "domain.Ly=%g", Ly);
-  afsim_config cfg = config_of("domain.dim=2", "domain.Nx=16", "domain.Ny=16", b1, b2, b3, b4, "model.eps=3", NULL);
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Nx=16", "domain.Ny=16", b1, b2, b3, b4, "model.eps=3", NULL);
   double kx = 2 * M_PI * n / Lx, ky = 2 * M_PI * m / Ly, k2 = kx * kx + ky * ky, J[2][2], re[2], im[2];
   afsim_model_jacobian(&cfg.model, k2, 1 + cfg.model.eps, J);
   afsim_eig2(J, re, im);
@@ -301,7 +268,7 @@ static void test_plane_wave(double Pe, double beta, double Lx, double Ly, int n,
   afsim_lsa_mode2d(&cfg.model, Lx, Ly, n, m, lre, lim);
   CHECK_CLOSE(lre[0], re[0], 1e-14 * fabs(re[0]));
   CHECK_CLOSE(fabs(lim[0]), fabs(im[0]), 1e-14 * fmax(fabs(im[0]), 1));
-  afsim_pde *pde = make_pde(&cfg);
+  afsim_pde *pde = test_pde_of(&cfg);
   size_t np = afsim_pde_npoints(pde), len = afsim_pde_state_len(pde), nm = len / 4;
   double *A = malloc(2 * np * sizeof(double)), *u = malloc(len * sizeof(double));
   const double amp = 1e-7;
@@ -311,7 +278,7 @@ static void test_plane_wave(double Pe, double beta, double Lx, double Ly, int n,
   }
   afsim_pde_from_physical(pde, A, A + np, u);
   const double T = 5;
-  integrate(pde, u, "adaptive", 1e-3, T, 1e-11);
+  test_integrate(pde, u, "adaptive", 1e-3, T, 1e-11, NULL);
   double E[2][2];
   expm2(J, T, E);
   /* r2c layout: column n >= 0, row m mod Ny; for n < 0 the conjugate (-n, -m) is stored */
@@ -332,73 +299,36 @@ static void test_plane_wave(double Pe, double beta, double Lx, double Ly, int n,
 }
 
 /* Conservation in a nonlinear 2D run: int I constant; d/dt int A = R int A (1 - A). */
-typedef struct cons_log {
-  double t[256], mA[256], mI[256], mg[256];
-  int n;
-  afsim_pde *pde;
-  double R, *work;
-} cons_log;
-
-static afsim_status cons_sample(void *ctx, double t, long idx, const double *u, const afsim_stats *st,
-                                afsim_error *err) {
-  (void)idx;
-  (void)st;
-  (void)err;
-  cons_log *c = ctx;
-  size_t np = afsim_pde_npoints(c->pde);
-  afsim_pde_to_physical(c->pde, u, c->work, c->work + np);
-  double g = 0;
-  for (size_t j = 0; j < np; j++) g += c->R * c->work[j] * (1 - c->work[j]);
-  if (c->n < 256) {
-    c->t[c->n] = t;
-    c->mA[c->n] = afsim_pde_mean(c->pde, u, 0);
-    c->mI[c->n] = afsim_pde_mean(c->pde, u, 1);
-    c->mg[c->n] = g / (double)np;
-    c->n++;
-  }
-  return AFSIM_OK;
-}
-
 static void test_conservation(void) {
-  afsim_config cfg = config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=32", "model.Pe=40", "init.amp=0.3", NULL);
-  afsim_pde *pde = make_pde(&cfg);
-  size_t len = afsim_pde_state_len(pde), np = afsim_pde_npoints(pde);
-  double *u = malloc(len * sizeof(double));
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=32", "model.Pe=40", "init.amp=0.3", NULL);
+  afsim_pde *pde = test_pde_of(&cfg);
+  double *u = malloc(afsim_pde_state_len(pde) * sizeof(double));
   afsim_error err;
   CHECK(afsim_initial_condition(&cfg, pde, u, &err) == AFSIM_OK);
-  cons_log c = {.n = 0, .pde = pde, .R = cfg.model.R, .work = malloc(2 * np * sizeof(double))};
-  afsim_driver_opts o = {.stepper = afsim_stepper_lookup("adaptive"), .t0 = 0, .T = 2, .dt = 1e-3, .every = 0.02,
-                         .rtol = 1e-10, .atol = 1e-14, .sample_at_start = 1};
-  afsim_observer obs = {.ctx = &c, .sample = cons_sample};
-  afsim_stats st;
-  CHECK(afsim_integrate(afsim_pde_system(pde), u, &o, &obs, &st, NULL, &err) == AFSIM_OK);
-  CHECK(c.n == 101);
-  double drift = 0;
-  for (int k = 0; k < c.n; k++) drift = fmax(drift, fabs(c.mI[k] - c.mI[0]) / c.mI[0]);
-  double integral = 0;
-  for (int k = 0; k + 2 < c.n; k += 2) integral += (c.t[k + 2] - c.t[k]) / 6 * (c.mg[k] + 4 * c.mg[k + 1] + c.mg[k + 2]);
-  double change = c.mA[c.n - 1] - c.mA[0];
-  printf("2D conservation: I drift %.3e; mean A change %.9e vs integral of growth %.9e\n", drift, change, integral);
-  CHECK(drift < 1e-12);
-  CHECK(fabs(change) > 1e-4);
-  CHECK_CLOSE(change, integral, 1e-8);
-  free(c.work);
+  test_check_conservation(pde, u, cfg.model.R, 2, 101, "2D conservation");
   free(u);
   afsim_pde_free(pde);
+}
+
+/* Two results that agree to round-off (diff <= 1e-12) on a nonlinear pattern (size max |A - 1| > 0.05). */
+static void check_round_off(const char *what, double diff, double dev) {
+  printf("%s %.3e (pattern size %.3f)\n", what, diff, dev);
+  CHECK_MSG(dev > 0.05, "%s: pattern size %.3f", what, dev);
+  CHECK_MSG(diff <= 1e-12, "%s %.3e", what, diff);
 }
 
 /* A centred bump on a square grid: A(i, j) = A(j, i) = A(-i, j) = A(i, -j) (indices about the
  * centre N/2) after a nonlinear run, to round-off. */
 static void test_symmetry(void) {
   const int N = 32;
-  afsim_config cfg = config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=32", "domain.Lx=8", "domain.Ly=8",
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Nx=32", "domain.Ny=32", "domain.Lx=8", "domain.Ly=8",
                                "model.Pe=40", "init.amp=0.3", "init.width=0.8", NULL);
-  afsim_pde *pde = make_pde(&cfg);
+  afsim_pde *pde = test_pde_of(&cfg);
   size_t np = afsim_pde_npoints(pde);
   double *u = malloc(afsim_pde_state_len(pde) * sizeof(double)), *A = malloc(2 * np * sizeof(double));
   afsim_error err;
   CHECK(afsim_initial_condition(&cfg, pde, u, &err) == AFSIM_OK);
-  integrate(pde, u, "etdrk4", 2e-2, 5, 0);
+  test_integrate(pde, u, "etdrk4", 2e-2, 5, 0, NULL);
   afsim_pde_to_physical(pde, u, A, A + np);
   double asym = 0, dev = 0;
   for (int f = 0; f < 2; f++) {
@@ -413,50 +343,45 @@ static void test_symmetry(void) {
         if (f == 0) dev = fmax(dev, fabs(v - 1));
       }
   }
-  printf("symmetry of a centred bump: max asymmetry %.3e (pattern size %.3f)\n", asym, dev);
-  CHECK(dev > 0.05);
-  CHECK(asym <= 1e-12);
+  check_round_off("symmetry of a centred bump: max asymmetry", asym, dev);
   free(u);
   free(A);
   afsim_pde_free(pde);
 }
 
+/* The fields after a short etdrk4 run of cfg on the given FFTW/OpenMP threads (malloc'd, A then I). */
+static double *fields_with_threads(afsim_config cfg, int threads) {
+  cfg.fftw.threads = threads;
+  afsim_pde *pde = test_pde_of(&cfg);
+  double *u = malloc(afsim_pde_state_len(pde) * sizeof(double));
+  afsim_error err;
+  CHECK(afsim_initial_condition(&cfg, pde, u, &err) == AFSIM_OK);
+  /* few evaluations (each has 4 OpenMP regions): the test stays fast on a loaded machine */
+  test_integrate(pde, u, "etdrk4", 0.02, 0.4, 0, NULL);
+  double *a = test_fields_of(pde, u);
+  free(u);
+  afsim_pde_free(pde);
+  return a;
+}
+
 /* Two FFTW/OpenMP threads against one. */
 static void test_threads(void) {
-  afsim_config c1 = config_of("domain.dim=2", "domain.Nx=64", "domain.Ny=48", "domain.Lx=5", "domain.Ly=4",
-                              "model.Pe=40", "init.type=gauss2", "init.amp=0.3", "fftw.threads=1", NULL);
-  afsim_config c2 = c1;
-  c2.fftw.threads = 2;
-  afsim_pde *p1 = make_pde(&c1), *p2 = make_pde(&c2);
-  size_t len = afsim_pde_state_len(p1), np = afsim_pde_npoints(p1);
-  double *u1 = malloc(len * sizeof(double)), *u2 = malloc(len * sizeof(double));
-  double *a1 = malloc(2 * np * sizeof(double)), *a2 = malloc(2 * np * sizeof(double));
-  afsim_error err;
-  CHECK(afsim_initial_condition(&c1, p1, u1, &err) == AFSIM_OK);
-  CHECK(afsim_initial_condition(&c2, p2, u2, &err) == AFSIM_OK);
-  /* few evaluations (each has 4 OpenMP regions): the test stays fast on a loaded machine */
-  integrate(p1, u1, "etdrk4", 0.02, 0.4, 0);
-  integrate(p2, u2, "etdrk4", 0.02, 0.4, 0);
-  afsim_pde_to_physical(p1, u1, a1, a1 + np);
-  afsim_pde_to_physical(p2, u2, a2, a2 + np);
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Nx=64", "domain.Ny=48", "domain.Lx=5", "domain.Ly=4",
+                                    "model.Pe=40", "init.type=gauss2", "init.amp=0.3", "fftw.threads=1", NULL);
+  size_t np = (size_t)afsim_config_npoints(&cfg);
+  double *a1 = fields_with_threads(cfg, 1), *a2 = fields_with_threads(cfg, 2);
   double diff = 0, dev = 0;
   for (size_t j = 0; j < 2 * np; j++) diff = fmax(diff, fabs(a1[j] - a2[j]));
   for (size_t j = 0; j < np; j++) dev = fmax(dev, fabs(a1[j] - 1));
-  printf("threads: 2 vs 1 max difference %.3e (pattern size %.3f)\n", diff, dev);
-  CHECK(dev > 0.05);
-  CHECK(diff <= 1e-12);
-  free(u1);
-  free(u2);
+  check_round_off("threads: 2 vs 1 max difference", diff, dev);
   free(a1);
   free(a2);
-  afsim_pde_free(p1);
-  afsim_pde_free(p2);
 }
 
 /* The watchdog refuses a singular stress and names the point (x, y). */
 static void test_watchdog(void) {
-  afsim_config cfg = config_of("domain.dim=2", "domain.Nx=16", "domain.Ny=8", "domain.Lx=4", "domain.Ly=2", NULL);
-  afsim_pde *pde = make_pde(&cfg);
+  afsim_config cfg = test_config_of("domain.dim=2", "domain.Nx=16", "domain.Ny=8", "domain.Lx=4", "domain.Ly=2", NULL);
+  afsim_pde *pde = test_pde_of(&cfg);
   size_t np = afsim_pde_npoints(pde), len = afsim_pde_state_len(pde);
   double *A = malloc(2 * np * sizeof(double)), *u = malloc(len * sizeof(double)), *nu = malloc(len * sizeof(double));
   for (size_t j = 0; j < 2 * np; j++) A[j] = 1;
