@@ -118,37 +118,39 @@ static size_t longest_run(const unsigned char *set, size_t n) {
   return best > n ? n : best;
 }
 
-afsim_status afsim_classify(const double *kymo, size_t nt, size_t np, double dt, double length, double lyapunov,
-                            const afsim_classify_opts *o_in, afsim_classification *out, afsim_error *err) {
-  afsim_classify_opts o;
-  if (o_in) o = *o_in;
-  else afsim_classify_defaults(&o);
-  memset(out, 0, sizeof *out);
-  out->lyapunov = lyapunov;
-  out->period = NAN;
-  if (o.subwindows < 1) o.subwindows = 1;
-  if (nt < (size_t)(8 * o.subwindows) || np < 8)
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "classify: %zu samples of %zu points are too few (need %d x 8 samples)",
-                           nt, np, o.subwindows);
-  if (!(dt > 0) || !(length > 0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "classify: dt and L must be > 0");
-  size_t K = (size_t)o.subwindows, sub = nt / K;
-  size_t max_lag = nt / 2;
-  double *mu = malloc(np * sizeof(double)), *sd = malloc(np * sizeof(double));
-  double *c = malloc((max_lag + 1) * sizeof(double));
-  unsigned char *coh = malloc(np), *prev = malloc(np), *quiet = malloc(np), *prev_quiet = malloc(np);
-  if (!mu || !sd || !c || !coh || !prev || !quiet || !prev_quiet) {
-    free(mu);
-    free(sd);
-    free(c);
-    free(coh);
-    free(prev);
-    free(quiet);
-    free(prev_quiet);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "classify: out of memory");
-  }
-  afsim_status rc = AFSIM_OK;
+/* The work buffers of one classification: np values (sites) each, c max_lag + 1. */
+typedef struct work {
+  double *mu, *sd, *c;
+  unsigned char *coh, *prev, *quiet, *prev_quiet;
+} work;
 
-  /* amplitudes in space and in time */
+static void work_free(work *w) {
+  free(w->mu);
+  free(w->sd);
+  free(w->c);
+  free(w->coh);
+  free(w->prev);
+  free(w->quiet);
+  free(w->prev_quiet);
+}
+
+static int work_alloc(work *w, size_t np, size_t max_lag) {
+  w->mu = malloc(np * sizeof(double));
+  w->sd = malloc(np * sizeof(double));
+  w->c = malloc((max_lag + 1) * sizeof(double));
+  w->coh = malloc(np);
+  w->prev = malloc(np);
+  w->quiet = malloc(np);
+  w->prev_quiet = malloc(np);
+  if (w->mu && w->sd && w->c && w->coh && w->prev && w->quiet && w->prev_quiet) return 1;
+  work_free(w);
+  return 0;
+}
+
+/* Amplitudes in space (the largest spatial std of a sample) and in time (the largest temporal std
+ * of a site, about its local mean mu). */
+static void amplitudes(const double *kymo, size_t nt, size_t np, work *w, afsim_classification *out) {
+  double *mu = w->mu, *sd = w->sd;
   afsim_local_mean(kymo, nt, np, mu);
   for (size_t i = 0; i < nt; i++) {
     const double *row = kymo + i * np;
@@ -166,8 +168,12 @@ afsim_status afsim_classify(const double *kymo, size_t nt, size_t np, double dt,
     sd[j] = sqrt(sd[j] / (double)nt);
     if (sd[j] > out->temporal_std) out->temporal_std = sd[j];
   }
+}
 
-  /* periodicity: the best return of the space-time autocorrelation after its first zero */
+/* Periodicity: the best return of the space-time autocorrelation (c, lags 0..max_lag) after its
+ * first zero, and its period. */
+static void periodicity(const double *kymo, size_t nt, size_t np, size_t max_lag, double dt, double *c,
+                        afsim_classification *out) {
   afsim_autocorrelation(kymo, nt, np, max_lag, c);
   out->recurrence = -1;
   size_t l = 1;
@@ -186,10 +192,28 @@ afsim_status afsim_classify(const double *kymo, size_t nt, size_t np, double dt,
       out->period = ((double)l + shift) * dt;
     }
   }
+}
 
-  /* the paper's S over the window and over its parts, with the coherent domain (route a),
-   * and the quiet domain: sites whose temporal std over the part is <= quiet_tol (route b) */
-  if ((rc = afsim_incoherence_paper(mu, np, o.delta, &out->S_paper, NULL, NULL, NULL, err)) != AFSIM_OK) goto done;
+/* The quiet sites of a part of sub samples (temporal std about mu <= tol) into quiet; their count. */
+static size_t quiet_sites(const double *part, size_t sub, size_t np, const double *mu, double tol, double *sd,
+                          unsigned char *quiet) {
+  for (size_t j = 0; j < np; j++) sd[j] = 0;
+  for (size_t i = 0; i < sub; i++)
+    for (size_t j = 0; j < np; j++) sd[j] += (part[i * np + j] - mu[j]) * (part[i * np + j] - mu[j]);
+  size_t nquiet = 0;
+  for (size_t j = 0; j < np; j++) {
+    quiet[j] = (unsigned char)(sqrt(sd[j] / (double)sub) <= tol);
+    nquiet += quiet[j];
+  }
+  return nquiet;
+}
+
+/* The paper's S over the window and over its K parts of sub samples, with the coherent domain
+ * (route a), and the quiet domain: sites whose temporal std over the part is <= quiet_tol (route b). */
+static afsim_status domains(const double *kymo, size_t np, size_t K, size_t sub, const afsim_classify_opts *o,
+                            work *w, afsim_classification *out, afsim_error *err) {
+  afsim_status rc = afsim_incoherence_paper(w->mu, np, o->delta, &out->S_paper, NULL, NULL, NULL, err);
+  if (rc != AFSIM_OK) return rc;
   out->S_min = INFINITY;
   out->S_max = -INFINITY;
   out->domain_fraction = INFINITY;
@@ -201,42 +225,44 @@ afsim_status afsim_classify(const double *kymo, size_t nt, size_t np, double dt,
   for (size_t k = 0; k < K; k++) {
     const double *part = kymo + k * sub * np;
     double S;
-    afsim_local_mean(part, sub, np, mu);
-    if ((rc = afsim_incoherence_paper(mu, np, o.delta, &S, NULL, NULL, coh, err)) != AFSIM_OK) goto done;
+    afsim_local_mean(part, sub, np, w->mu);
+    if ((rc = afsim_incoherence_paper(w->mu, np, o->delta, &S, NULL, NULL, w->coh, err)) != AFSIM_OK) return rc;
     out->S_min = fmin(out->S_min, S);
     out->S_max = fmax(out->S_max, S);
-    out->domain_fraction = fmin(out->domain_fraction, (double)longest_run(coh, np) / (double)np);
-    for (size_t j = 0; j < np; j++) sd[j] = 0;
-    for (size_t i = 0; i < sub; i++)
-      for (size_t j = 0; j < np; j++) sd[j] += (part[i * np + j] - mu[j]) * (part[i * np + j] - mu[j]);
-    size_t nquiet = 0;
-    for (size_t j = 0; j < np; j++) {
-      quiet[j] = (unsigned char)(sqrt(sd[j] / (double)sub) <= o.quiet_tol);
-      nquiet += quiet[j];
-    }
+    out->domain_fraction = fmin(out->domain_fraction, (double)longest_run(w->coh, np) / (double)np);
+    size_t nquiet = quiet_sites(part, sub, np, w->mu, o->quiet_tol, w->sd, w->quiet);
     out->quiet_min = fmin(out->quiet_min, (double)nquiet / (double)np);
     out->quiet_max = fmax(out->quiet_max, (double)nquiet / (double)np);
-    out->quiet_domain = fmin(out->quiet_domain, (double)longest_run(quiet, np) / (double)np);
+    out->quiet_domain = fmin(out->quiet_domain, (double)longest_run(w->quiet, np) / (double)np);
     if (k > 0) {
-      out->persistence = fmin(out->persistence, jaccard(coh, prev, np));
-      out->quiet_persistence = fmin(out->quiet_persistence, jaccard(quiet, prev_quiet, np));
+      out->persistence = fmin(out->persistence, jaccard(w->coh, w->prev, np));
+      out->quiet_persistence = fmin(out->quiet_persistence, jaccard(w->quiet, w->prev_quiet, np));
     }
-    memcpy(prev, coh, np);
-    memcpy(prev_quiet, quiet, np);
+    memcpy(w->prev, w->coh, np);
+    memcpy(w->prev_quiet, w->quiet, np);
   }
   if (K == 1) out->persistence = out->quiet_persistence = 1;
+  return AFSIM_OK;
+}
 
-  /* peaks: events and their rate per peak and unit time */
+/* Peaks: merging and emerging events, and all events' rate per peak and unit time. */
+static afsim_status peak_events(const double *kymo, size_t nt, size_t np, double dt, double length,
+                                const afsim_peak_opts *po, afsim_classification *out, afsim_error *err) {
   afsim_peak_stats ps;
-  if ((rc = afsim_track_peaks(kymo, nt, np, length, &o.peaks, &ps, NULL, NULL, 0, NULL, err)) != AFSIM_OK) goto done;
+  afsim_status rc = afsim_track_peaks(kymo, nt, np, length, po, &ps, NULL, NULL, 0, NULL, err);
+  if (rc != AFSIM_OK) return rc;
   out->merging = ps.merging;
   out->emerging = ps.emerging;
   out->mean_peaks = ps.mean_count;
   double span = (double)(nt - 1) * dt;
   long events = ps.merging + ps.emerging + ps.splitting + ps.vanishing;
   out->event_rate = ps.mean_count > 0 && span > 0 ? (double)events / (ps.mean_count * span) : 0.0;
+  return AFSIM_OK;
+}
 
-  /* the decision list */
+/* The decision list over the measured features: out->cls and out->reason. */
+static void decide(const afsim_classify_opts *op, size_t K, double lyapunov, afsim_classification *out) {
+  const afsim_classify_opts o = *op;
   if (out->spatial_std <= o.homogeneous_tol) {
     out->cls = AFSIM_CLASS_HOMOGENEOUS;
     snprintf(out->reason, sizeof out->reason, "spatial std %.3g <= %.3g", out->spatial_std, o.homogeneous_tol);
@@ -283,13 +309,28 @@ afsim_status afsim_classify(const double *kymo, size_t nt, size_t np, double dt,
                "per unit time",
                out->recurrence, o.periodic_min, out->event_rate);
   }
-done:
-  free(mu);
-  free(sd);
-  free(c);
-  free(coh);
-  free(prev);
-  free(quiet);
-  free(prev_quiet);
+}
+
+afsim_status afsim_classify(const double *kymo, size_t nt, size_t np, double dt, double length, double lyapunov,
+                            const afsim_classify_opts *o_in, afsim_classification *out, afsim_error *err) {
+  afsim_classify_opts o;
+  if (o_in) o = *o_in;
+  else afsim_classify_defaults(&o);
+  *out = (afsim_classification){.lyapunov = lyapunov, .period = NAN};
+  if (o.subwindows < 1) o.subwindows = 1;
+  if (nt < (size_t)(8 * o.subwindows) || np < 8)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "classify: %zu samples of %zu points are too few (need %d x 8 samples)",
+                           nt, np, o.subwindows);
+  if (!(dt > 0) || !(length > 0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "classify: dt and L must be > 0");
+  size_t K = (size_t)o.subwindows, sub = nt / K;
+  size_t max_lag = nt / 2;
+  work w;
+  if (!work_alloc(&w, np, max_lag)) return afsim_error_set(err, AFSIM_ERR_NOMEM, "classify: out of memory");
+  amplitudes(kymo, nt, np, &w, out);
+  periodicity(kymo, nt, np, max_lag, dt, w.c, out);
+  afsim_status rc = domains(kymo, np, K, sub, &o, &w, out, err);
+  if (rc == AFSIM_OK) rc = peak_events(kymo, nt, np, dt, length, &o.peaks, out, err);
+  if (rc == AFSIM_OK) decide(&o, K, lyapunov, out);
+  work_free(&w);
   return rc;
 }

@@ -27,6 +27,9 @@ afsim_status afsim_measure_put1(afsim_h5out *h, const char *name, size_t n, cons
 afsim_status afsim_measure_put2(afsim_h5out *h, const char *name, size_t n0, size_t n1, const double *v,
                                 afsim_error *err);
 
+/* An entry's scalar columns: the array and its length (designated initializers of afsim_measure). */
+#define AFSIM_MEASURE_COLUMNS(array) .columns = (array), .ncolumns = sizeof(array) / sizeof((array)[0])
+
 /* Run the calls in order, stopping at the first that does not return AFSIM_OK. */
 #define AFSIM_TRY(rc, call)                                                                                            \
   do {                                                                                                                 \

@@ -81,8 +81,7 @@ const afsim_measure afsim_measure_moments = {
     .help = "mean and standard deviation of A over the window, and of its spatial mean in time",
     .compute = compute,
     .release = release,
-    .columns = columns,
-    .ncolumns = sizeof columns / sizeof columns[0],
+    AFSIM_MEASURE_COLUMNS(columns),
     .write_h5 = write_h5,
     .report = report,
 };

@@ -105,6 +105,38 @@ static void record(tracker *tr, long sample, double x, afsim_peak_event_kind kin
   tr->n_events++;
 }
 
+/* The work buffers of the tracking, cap peaks each: the peaks' indices, the positions of two
+ * consecutive rows, and each row's nearest peak in the other (index and distance). */
+typedef struct links {
+  size_t *idx;
+  double *pos[2];
+  long *near_fw, *near_bw;
+  double *dist_fw, *dist_bw;
+} links;
+
+static void links_free(links *l) {
+  free(l->idx);
+  free(l->pos[0]);
+  free(l->pos[1]);
+  free(l->near_fw);
+  free(l->near_bw);
+  free(l->dist_fw);
+  free(l->dist_bw);
+}
+
+static int links_alloc(links *l, size_t cap) {
+  l->idx = malloc(cap * sizeof(size_t));
+  l->pos[0] = malloc(cap * sizeof(double));
+  l->pos[1] = malloc(cap * sizeof(double));
+  l->near_fw = malloc(cap * sizeof(long));
+  l->near_bw = malloc(cap * sizeof(long));
+  l->dist_fw = malloc(cap * sizeof(double));
+  l->dist_bw = malloc(cap * sizeof(double));
+  if (l->idx && l->pos[0] && l->pos[1] && l->near_fw && l->near_bw && l->dist_fw && l->dist_bw) return 1;
+  links_free(l);
+  return 0;
+}
+
 afsim_status afsim_track_peaks(const double *kymo, size_t nt, size_t np, double length, const afsim_peak_opts *o_in,
                                afsim_peak_stats *st, long *counts, afsim_peak_event *events, size_t max_events,
                                size_t *n_events, afsim_error *err) {
@@ -115,21 +147,12 @@ afsim_status afsim_track_peaks(const double *kymo, size_t nt, size_t np, double 
   if (!(length > 0) || !(o.max_jump > 0) || !(o.prominence >= 0) || !(o.merge_radius >= 0))
     return afsim_error_set(err, AFSIM_ERR_INPUT,
                            "peaks: need length > 0, max_jump > 0, prominence >= 0, merge_radius >= 0");
-  size_t cap = np / 2 + 1;
-  size_t *idx = malloc(cap * sizeof(size_t));
-  double *pos[2] = {malloc(cap * sizeof(double)), malloc(cap * sizeof(double))};
-  long *near_fw = malloc(cap * sizeof(long)), *near_bw = malloc(cap * sizeof(long));
-  double *dist_fw = malloc(cap * sizeof(double)), *dist_bw = malloc(cap * sizeof(double));
-  if (!idx || !pos[0] || !pos[1] || !near_fw || !near_bw || !dist_fw || !dist_bw) {
-    free(idx);
-    free(pos[0]);
-    free(pos[1]);
-    free(near_fw);
-    free(near_bw);
-    free(dist_fw);
-    free(dist_bw);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "peaks: out of memory");
-  }
+  links lk;
+  if (!links_alloc(&lk, np / 2 + 1)) return afsim_error_set(err, AFSIM_ERR_NOMEM, "peaks: out of memory");
+  size_t *idx = lk.idx;
+  double *const *pos = lk.pos;
+  long *near_fw = lk.near_fw, *near_bw = lk.near_bw;
+  double *dist_fw = lk.dist_fw, *dist_bw = lk.dist_bw;
   memset(st, 0, sizeof *st);
   tracker tr = {events, max_events, 0, st};
   const double dx = length / (double)np;
@@ -165,12 +188,6 @@ afsim_status afsim_track_peaks(const double *kymo, size_t nt, size_t np, double 
   st->rows = (long)nt;
   st->mean_count = total / (double)nt;
   if (n_events) *n_events = tr.n_events;
-  free(idx);
-  free(pos[0]);
-  free(pos[1]);
-  free(near_fw);
-  free(near_bw);
-  free(dist_fw);
-  free(dist_bw);
+  links_free(&lk);
   return AFSIM_OK;
 }

@@ -470,15 +470,17 @@ typedef struct scratch {
   size_t cap;
 } scratch;
 
+/* *p grown to n values; 0 (*p kept as it was) when out of memory. */
+static int grow(PLFLT **p, size_t n) {
+  PLFLT *q = realloc(*p, n * sizeof *q);
+  if (!q) return 0;
+  *p = q;
+  return 1;
+}
+
 static int scratch_reserve(scratch *s, size_t n) {
   if (n <= s->cap) return 1;
-  PLFLT *a = realloc(s->a, n * sizeof *a);
-  if (a) s->a = a;
-  PLFLT *b = realloc(s->b, n * sizeof *b);
-  if (b) s->b = b;
-  PLFLT *c = realloc(s->c, n * sizeof *c);
-  if (c) s->c = c;
-  if (!a || !b || !c) return 0;
+  if (!grow(&s->a, n) || !grow(&s->b, n) || !grow(&s->c, n)) return 0;
   s->cap = n;
   return 1;
 }

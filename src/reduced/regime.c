@@ -3,7 +3,6 @@
  * maxima of the chosen component; the periodicity test keeps a ring of the last
  * max_period maxima, so nothing is allocated. */
 #include <math.h>
-#include <string.h>
 
 #include "afsim/galerkin.h"
 
@@ -53,9 +52,7 @@ afsim_status afsim_regime_classify(size_t nt, const double *t, size_t ncomp, con
   afsim_regime_opts o;
   if (opts) o = *opts;
   else afsim_regime_default_opts(&o);
-  memset(res, 0, sizeof *res);
-  res->period = NAN;
-  res->mismatch = NAN;
+  *res = (afsim_regime_result){.period = NAN, .mismatch = NAN};
   if (nt < 9) return afsim_error_set(err, AFSIM_ERR_INPUT, "regime: %zu samples, need at least 9", nt);
   if (ncomp < 1) return afsim_error_set(err, AFSIM_ERR_INPUT, "regime: no components");
   if (o.max_period < 1 || o.max_period > MAX_PERIOD_CAP)
