@@ -44,6 +44,15 @@ check_blowup() {
   check "! h5dump -d /A '$3' | grep -qiE 'nan|inf'" "($1: a sample not finite)"
 }
 
+# h5same A B DATASET [H5DIFF-OPTION...]: DATASET has the same extent in files A and B, and h5diff finds no
+# difference in it (h5diff alone exits 0 on datasets of different extents, "not comparable").
+h5same() {
+  local a=$1 b=$2 d=$3
+  shift 3
+  [ "$(h5dump -H -d "$d" "$a" | grep -m1 DATASPACE)" = "$(h5dump -H -d "$d" "$b" | grep -m1 DATASPACE)" ] &&
+    h5diff "$@" "$a" "$b" "$d" "$d" >/dev/null
+}
+
 # check_resume NAME T_PART T ARGS...: afsim run ARGS to T_PART (TMP/part_NAME.h5) resumed to T equals
 # one run of ARGS to T (TMP/full_NAME.h5) in /t, /A and /I, bit for bit.
 check_resume() {
@@ -54,7 +63,7 @@ check_resume() {
   "$AFSIM" run --resume "$TMP/part_$name.h5" --set time.T="$t" --quiet
   check "[ $? -eq 0 ]" "($name: resume failed)"
   for d in /t /A /I; do
-    check "h5diff '$TMP/full_$name.h5' '$TMP/part_$name.h5' $d $d >/dev/null" "($name resume differs in $d)"
+    check "h5same '$TMP/full_$name.h5' '$TMP/part_$name.h5' $d" "($name resume differs in $d)"
   done
 }
 
