@@ -66,6 +66,13 @@ typedef struct afsim_paper_summary {
   size_t claims, reproduced, differs, not_reproducible;
   size_t runs, runs_cached, runs_failed;
   double wall_s;
+  /* CPU seconds (user + sys of the child processes): of the jobs computed by this call; of
+   * every job of the report (cached ones as recorded when computed); of the longest job */
+  double cpu_s, cpu_all_s, cpu_longest_s;
+  /* the report's wall time on quiet_slots idle cores: the scheduler's order replayed with
+   * every job's CPU seconds as its duration (NAN if unknown) */
+  double quiet_estimate_s;
+  int quiet_slots;
   char index_html[AFSIM_PATH_LEN + 32];
   char claims_json[AFSIM_PATH_LEN + 32];
 } afsim_paper_summary;

@@ -344,8 +344,10 @@ static afsim_status phase_panel(paper_fig_out *o, afsim_lsa_param xp, double x0,
 
 /* ---- Fig. 1 (Pe_R) ---- */
 
-static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
-  /* boundaries along R with their least-squares lines (exact, root-finding) */
+/* The exact boundaries along R (root-finding continuation) with their least-squares lines,
+ * Eq. 13 against them over R in [1, 4], and their values at R = 1, 2, 4. fo: the fit of the
+ * oscillatory-stationary boundary. */
+static afsim_status pe_r_boundaries(paper_fig_out *o, afsim_lsa_fit *fo, afsim_error *err) {
   afsim_lsa_problem pb;
   lsa_problem(&pb, 1, 3, 10);
   afsim_lsa_search s = {AFSIM_LSA_PE, 0, 400, 400, 1e-8};
@@ -353,10 +355,10 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
   double Rv[64];
   afsim_lsa_boundary b[64];
   for (size_t i = 0; i < nr; i++) Rv[i] = 4.0 * (double)i / (double)(nr - 1);
-  afsim_lsa_fit fs, fo;
-  afsim_status st = afsim_lsa_continue_boundary(&pb, &s, AFSIM_LSA_R, nr, Rv, b, &fs, &fo, err);
+  afsim_lsa_fit fs;
+  afsim_status st = afsim_lsa_continue_boundary(&pb, &s, AFSIM_LSA_R, nr, Rv, b, &fs, fo, err);
   if (st != AFSIM_OK) return st;
-  put(o, "fit_os_slope_origin", fo.slope_origin);
+  put(o, "fit_os_slope_origin", fo->slope_origin);
   {
     double R6[64];
     afsim_lsa_boundary b6[64];
@@ -365,10 +367,9 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
     for (size_t i = 0; i < n6; i++) R6[i] = 6.0 * (double)i / (double)(n6 - 1);
     if (afsim_lsa_continue_boundary(&pb, &s, AFSIM_LSA_R, n6, R6, b6, &fs6, &fo6, err) == AFSIM_OK)
       put(o, "fit_os_slope_origin_R0_6", fo6.slope_origin);
-    (void)fs6;
   }
-  put(o, "fit_os_slope", fo.slope);
-  put(o, "fit_os_intercept", fo.intercept);
+  put(o, "fit_os_slope", fo->slope);
+  put(o, "fit_os_intercept", fo->intercept);
   put(o, "fit_su_slope", fs.slope);
   put(o, "fit_su_intercept", fs.intercept);
   /* the exact threshold against Eq. 13 over R in [1, 4]; monotonic growth; oscillatory width */
@@ -396,7 +397,12 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
       snprintf(nm, sizeof nm, "class_R%g", Rv[i]);
       put(o, nm, b[i].first_unstable_class);
     }
-  /* R -> 0: the exact threshold (discrete modes and continuous k) against Eq. 13 at R = 0 and 8(1+alpha)/3 */
+  return AFSIM_OK;
+}
+
+/* R -> 0: the exact threshold (discrete modes and continuous k) against Eq. 13 at R = 0 and
+ * 8(1+alpha)/3; k_max at Pe = 11.7 from the closed form and from a dense scan of Tr(J(k)). */
+static void pe_r_limits(paper_fig_out *o) {
   afsim_lsa_problem p0;
   lsa_problem(&p0, 1e-6, 3, 10);
   afsim_lsa_class c0;
@@ -405,7 +411,6 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
   afsim_lsa_analytic_eval(&p0.model, 1, &an);
   put(o, "pe_c_R0_continuous", an.pe_trace);
   put(o, "eq13_R0", 16.0 / 3.0 * 1.1);
-  /* k_max at Pe = 11.7 from the closed form and from the dispersion relation (finest mode grid) */
   afsim_lsa_problem pk;
   lsa_problem(&pk, 1, 3, 11.7);
   afsim_lsa_analytic_eval(&pk.model, 1, &an);
@@ -418,28 +423,14 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
   }
   put(o, "kmax_pe11_7_numeric", kbest);
   put(o, "trace_f_sum_beta3", an.s);
-  /* panel (a) */
-  afsim_lsa_phase *ph = NULL;
-  st = phase_panel(o, AFSIM_LSA_R, 0, 4, o->quick ? 41 : 161, AFSIM_LSA_PE, 0, 160, o->quick ? 81 : 321, 1, 3,
-                   fo.slope_origin, "a_phase_diagram",
-                   "(a) phase diagram in (R, Pe), #ga = 0.1, #gb = 3: stable, oscillatory, stationary", &ph, err);
-  if (st != AFSIM_OK) return st;
-  afsim_lsa_phase_free(ph);
-  /* inset: bifurcation diagram from the per-value runs */
-  size_t nb = paper_run_jobs("bif");
-  afsim_bifurcation_result br;
-  memset(&br, 0, sizeof br);
-  br.points = calloc(nb, sizeof *br.points);
-  double *p = malloc(nb * sizeof *p), *amp = malloc(nb * sizeof *amp);
-  unsigned char *usable = malloc(nb);
-  if (!br.points || !p || !amp || !usable) {
-    free(br.points), free(p), free(amp), free(usable);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-  }
-  br.npoints = nb;
+}
+
+/* The bifurcation diagram's points from the per-value runs of "bif" (nb of them); p, amp and
+ * usable (amplitude of a run that oscillates steadily) per point. */
+static void bif_points(size_t nb, afsim_bifurcation_result *br, double *p, double *amp, unsigned char *usable) {
   for (size_t i = 0; i < nb; i++) {
     const paper_values *m = paper_run_meta("bif", i);
-    afsim_bifurcation_point *q = &br.points[i];
+    afsim_bifurcation_point *q = &br->points[i];
     if (!m) continue;
     q->value = paper_val(m, "value");
     q->amplitude = paper_val(m, "amplitude");
@@ -453,49 +444,84 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
       snprintf(nm, sizeof nm, "e%zu", k);
       q->extrema[k] = paper_val(m, nm);
     }
-    br.site_x = paper_val(m, "site_x");
-    br.transient = paper_val(m, "transient");
+    br->site_x = paper_val(m, "site_x");
+    br->transient = paper_val(m, "transient");
     p[i] = q->value;
     amp[i] = q->amplitude;
     usable[i] = (unsigned char)(!q->failed && q->decay >= 0.9 && q->decay <= 1.1);
   }
+}
+
+/* The Hopf onset (amplitude^2 fit) and the linear threshold; supercritical: amplitude^2 grows
+ * linearly from the onset, no oscillating run below it. */
+static void hopf_values(paper_fig_out *o, afsim_bifurcation_result *br, size_t nb, const double *p,
+                        const double *amp, const unsigned char *usable) {
   afsim_error fit_err;
-  br.onset = br.onset_slope = NAN;
-  afsim_hopf_onset_fit(p, amp, usable, nb, 1e-4, 4, &br.onset, &br.onset_slope, &br.onset_used, &fit_err);
+  br->onset = br->onset_slope = NAN;
+  afsim_hopf_onset_fit(p, amp, usable, nb, 1e-4, 4, &br->onset, &br->onset_slope, &br->onset_used, &fit_err);
   afsim_lsa_problem bp;
   afsim_config bc;
-  paper_run_config(paper_run_lookup("bif"), o->quick, &bc, err);
+  paper_run_config(paper_run_lookup("bif"), o->quick, &bc, &fit_err);
   afsim_lsa_problem_from_config(&bp, &bc);
   afsim_lsa_class lc;
-  br.linear_threshold = afsim_lsa_pe_onset(&bp, &lc, NULL, NULL);
-  snprintf(br.linear_class, sizeof br.linear_class, "%s", afsim_lsa_class_name(lc));
-  br.linear_k = br.linear_frequency = NAN;
-  put(o, "hopf_onset", br.onset);
-  put(o, "hopf_linear", br.linear_threshold);
+  br->linear_threshold = afsim_lsa_pe_onset(&bp, &lc, NULL, NULL);
+  snprintf(br->linear_class, sizeof br->linear_class, "%s", afsim_lsa_class_name(lc));
+  br->linear_k = br->linear_frequency = NAN;
+  put(o, "hopf_onset", br->onset);
+  put(o, "hopf_linear", br->linear_threshold);
   put_text(o, "hopf_linear_class", lc, afsim_lsa_class_name(lc));
-  put(o, "hopf_points", (double)br.onset_used);
-  /* supercritical: amplitude^2 grows linearly from the onset (fit over the first points above it) */
+  put(o, "hopf_points", (double)br->onset_used);
   double amax = 0;
   size_t nosc = 0, nbelow_osc = 0;
   for (size_t i = 0; i < nb; i++) {
     if (usable[i] && amp[i] > 1e-4) {
       nosc++;
-      if (p[i] < br.linear_threshold - 0.05) nbelow_osc++;
+      if (p[i] < br->linear_threshold - 0.05) nbelow_osc++;
     }
     amax = fmax(amax, amp[i]);
   }
   put(o, "hopf_oscillating_values", (double)nosc);
   put(o, "hopf_oscillating_below_linear", (double)nbelow_osc);
   put(o, "hopf_amp_max", amax);
-  st = afsim_bifurcation_plot(&br, "Pe",
-                              paper_panel_path(o, "inset_bifurcation",
-                                               "Inset: bifurcation diagram, local extrema A_m at the centre against "
-                                               "Pe from 11 to 14 (beta = 3, alpha = 0.1, R = 1), with the linear "
-                                               "threshold and the Hopf onset fit"),
-                              err);
+}
+
+/* Inset: the bifurcation diagram from the per-value runs. */
+static afsim_status pe_r_inset(paper_fig_out *o, afsim_error *err) {
+  size_t nb = paper_run_jobs("bif");
+  afsim_bifurcation_result br;
+  memset(&br, 0, sizeof br);
+  br.points = calloc(nb, sizeof *br.points);
+  double *p = malloc(nb * sizeof *p), *amp = malloc(nb * sizeof *amp);
+  unsigned char *usable = malloc(nb);
+  if (!br.points || !p || !amp || !usable) {
+    free(br.points), free(p), free(amp), free(usable);
+    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  }
+  br.npoints = nb;
+  bif_points(nb, &br, p, amp, usable);
+  hopf_values(o, &br, nb, p, amp, usable);
+  afsim_status st =
+      afsim_bifurcation_plot(&br, "Pe",
+                             paper_panel_path(o, "inset_bifurcation",
+                                              "Inset: bifurcation diagram, local extrema A_m at the centre against "
+                                              "Pe from 11 to 14 (beta = 3, alpha = 0.1, R = 1), with the linear "
+                                              "threshold and the Hopf onset fit"),
+                             err);
   for (size_t i = 0; i < nb; i++) free(br.points[i].extrema), free(br.points[i].extrema_t);
   free(br.points), free(p), free(amp), free(usable);
+  return st;
+}
+
+static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
+  afsim_lsa_fit fo;
+  afsim_status st = pe_r_boundaries(o, &fo, err);
   if (st != AFSIM_OK) return st;
+  pe_r_limits(o);
+  /* panel (a) */
+  st = phase_panel(o, AFSIM_LSA_R, 0, 4, o->quick ? 41 : 161, AFSIM_LSA_PE, 0, 160, o->quick ? 81 : 321, 1, 3,
+                   fo.slope_origin, "a_phase_diagram",
+                   "(a) phase diagram in (R, Pe), #ga = 0.1, #gb = 3: stable, oscillatory, stationary", NULL, err);
+  if (st != AFSIM_OK || (st = pe_r_inset(o, err)) != AFSIM_OK) return st;
   /* (b-d) kymographs */
   if ((st = kymo_class(o, "pe18", "b_pe18", "(b) Pe = 18: regular pulsatory state", NAN, NAN, "class_pe18", err)))
     return st;
@@ -515,7 +541,9 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
 static afsim_status sweep_points(const char *id, int quick, afsim_sweep_plan **plan, double **table,
                                  afsim_sweep_points *pts, afsim_error *err);
 
-static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
+/* (a) the stability diagrams in (Pe, beta) for R = 0.25, 1, 4: oscillatory points with
+ * beta < 1, and whether all three classes occur with beta > 1. */
+static afsim_status pe_beta_phases(paper_fig_out *o, afsim_error *err) {
   static const double Rs[3] = {0.25, 1, 4};
   static const char *const names[3] = {"a_phase_R0.25", "a_phase_R1", "a_phase_R4"};
   for (int r = 0; r < 3; r++) {
@@ -525,7 +553,6 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
     afsim_status st = phase_panel(o, AFSIM_LSA_PE, 0, 40, o->quick ? 81 : 321, AFSIM_LSA_BETA, 0, 3,
                                   o->quick ? 61 : 161, Rs[r], 3, NAN, names[r], title, &ph, err);
     if (st != AFSIM_OK) return st;
-    /* oscillatory points with beta < 1, and classes present with beta > 1 */
     long osc_low = 0, cls_hi[3] = {0, 0, 0};
     for (size_t j = 0; j < ph->ny; j++)
       for (size_t i = 0; i < ph->nx; i++) {
@@ -540,7 +567,12 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
     put(o, nm, cls_hi[0] > 0 && cls_hi[1] > 0 && cls_hi[2] > 0);
     afsim_lsa_phase_free(ph);
   }
-  /* the oscillatory threshold against beta for beta >= 1.3 (R = 1): exact onsets */
+  return AFSIM_OK;
+}
+
+/* The oscillatory threshold against beta >= 1.3 (R = 1, exact onsets) and f_A + f_I (the
+ * trace's only beta dependence) over beta in [0, 3]. */
+static void pe_beta_thresholds(paper_fig_out *o) {
   double lo = INFINITY, hi = -INFINITY;
   for (int i = 0; i <= 34; i++) {
     double beta = 1.3 + 1.7 * i / 34;
@@ -552,7 +584,6 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
   }
   put(o, "onset_beta1.3_3_min", lo);
   put(o, "onset_beta1.3_3_max", hi);
-  /* f_A + f_I at beta = 0.5, 2, 3 (the trace's only beta dependence) */
   double smin = INFINITY, smax = -INFINITY;
   for (double beta = 0; beta <= 3.001; beta += 0.25) {
     afsim_lsa_problem pb;
@@ -563,7 +594,11 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
   }
   put(o, "trace_s_min", smin);
   put(o, "trace_s_max", smax);
-  /* simulation symbols (sweep) */
+}
+
+/* The simulated classes over the phase diagram (the sweep "symbols"): its figure, chimera
+ * points (with beta <= 1) and failed runs. */
+static afsim_status pe_beta_symbols(paper_fig_out *o, afsim_error *err) {
   afsim_sweep_plan *plan;
   double *table;
   afsim_sweep_points pts;
@@ -598,12 +633,18 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
   if (st != AFSIM_OK) return st;
   char src[AFSIM_PATH_LEN + 96];
   snprintf(src, sizeof src, "%sclasses.png", prefix);
-  if ((st = copy_panel(o, src, "a_symbols",
-                       "(a) simulated patterns over the (Pe, beta) phase diagram, R = 1: circle homogeneous, square "
-                       "stationary, triangle pulsatory, diamond chimera, star merging-emerging, cross chaotic; grey "
-                       "dots failed runs",
-                       err)) != AFSIM_OK)
-    return st;
+  return copy_panel(o, src, "a_symbols",
+                    "(a) simulated patterns over the (Pe, beta) phase diagram, R = 1: circle homogeneous, square "
+                    "stationary, triangle pulsatory, diamond chimera, star merging-emerging, cross chaotic; grey "
+                    "dots failed runs",
+                    err);
+}
+
+static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
+  afsim_status st = pe_beta_phases(o, err);
+  if (st != AFSIM_OK) return st;
+  pe_beta_thresholds(o);
+  if ((st = pe_beta_symbols(o, err)) != AFSIM_OK) return st;
   if ((st = kymo_class(o, "b05pe5", "b_beta0.5_pe5", "(b) #gb = 0.5, Pe = 5: stationary patterns", NAN, NAN,
                        "class_b05pe5", err)))
     return st;
@@ -809,28 +850,14 @@ static afsim_status fig_robust(paper_fig_out *o, afsim_error *err) {
 
 static afsim_status sweep_points(const char *id, int quick, afsim_sweep_plan **plan, double **table,
                                  afsim_sweep_points *pts, afsim_error *err) {
-  const paper_run_def *r = paper_run_lookup(id);
   size_t n = paper_run_jobs(id);
-  /* the plan again (as runs.c built it) */
-  afsim_config base;
-  afsim_config_defaults(&base);
-  char buf[1024];
-  snprintf(buf, sizeof buf, "%s %s", r->sets, quick && r->quick ? r->quick : "");
-  for (char *save = NULL, *tok = strtok_r(buf, " ", &save); tok; tok = strtok_r(NULL, " ", &save))
-    if (afsim_config_set(&base, tok, err) != AFSIM_OK) return AFSIM_ERR_INPUT;
-  char sp[512];
-  snprintf(sp, sizeof sp, "%s", quick && r->quick_spec ? r->quick_spec : r->spec);
-  const char *vary[AFSIM_SWEEP_MAX_AXES];
-  size_t nvary = 0;
-  for (char *save = NULL, *tok = strtok_r(sp, ";", &save); tok && nvary < AFSIM_SWEEP_MAX_AXES;
-       tok = strtok_r(NULL, ";", &save))
-    vary[nvary++] = tok;
-  afsim_sweep_spec spec = {.base = &base, .vary = vary, .nvary = nvary, .analyze = "incoherence,classify"};
-  afsim_status st = afsim_sweep_plan_create(plan, &spec, err);
+  /* the plan again (as the runs were executed) */
+  afsim_status st = paper_run_sweep_plan(paper_run_lookup(id), quick, plan, err);
   if (st != AFSIM_OK) return st;
   if ((*plan)->nruns != n) {
+    size_t planned = (*plan)->nruns;
     afsim_sweep_plan_free(*plan);
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "sweep %s: %zu runs, %zu cached", id, (*plan)->nruns, n);
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "sweep %s: %zu runs, %zu cached", id, planned, n);
   }
   *table = malloc(n * (*plan)->ncols * sizeof **table);
   if (!*table) {

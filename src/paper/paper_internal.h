@@ -106,6 +106,10 @@ void paper_note(paper_fig_out *out, const char *fmt, ...) __attribute__((format(
 /* Executing one job of a run in the child (writes the cache files). */
 afsim_status paper_run_execute(const paper_run_def *r, size_t index, int quick, const char *cache_base,
                                afsim_error *err);
+/* The sweep plan of a SWEEP run (its spec's ';'-separated axes over its base). */
+struct afsim_sweep_plan;
+afsim_status paper_run_sweep_plan(const paper_run_def *r, int quick, struct afsim_sweep_plan **plan,
+                                  afsim_error *err);
 /* Jobs of a run (before execution; needs the plan for sweeps). */
 afsim_status paper_run_count(const paper_run_def *r, int quick, size_t *count, afsim_error *err);
 /* The text hashed for the cache key of job `index` of a run (kind, spec, index, resolved
@@ -117,6 +121,23 @@ void paper_run_command(const paper_run_def *r, int quick, char *buf, size_t len)
 /* meta files: "name value" / "name value text..." lines */
 afsim_status paper_meta_write(const char *path, const paper_values *vs, afsim_error *err);
 afsim_status paper_meta_read(const char *path, paper_values *vs, afsim_error *err);
+
+/* ---- the report (report.c) ---- */
+
+typedef struct paper_report_data {
+  const char *outdir;
+  int quick;
+  size_t nfig;                    /* paper_nfigures */
+  const int *selected;            /* [nfig] */
+  const paper_fig_out *outs;      /* [nfig] */
+  const char *const *fig_status;  /* [nfig]: NULL drawn, else the failure */
+  const double *fig_wall;         /* [nfig] drawing wall s */
+  const double *fig_run_wall, *fig_run_cpu; /* [nfig] the figure's runs (a shared run in each) */
+  const paper_values *values;     /* every figure's values, prefixed fN. */
+} paper_report_data;
+
+/* Judge the claims of the selected figures and write DIR/claims.json and DIR/index.html. */
+afsim_status paper_report_write(const paper_report_data *d, afsim_paper_summary *sum, afsim_error *err);
 
 /* ---- claims ---- */
 

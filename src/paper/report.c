@@ -36,12 +36,6 @@ static void json(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-static const paper_figure_def *figure_by_number(int n) {
-  for (size_t i = 0; i < paper_nfigures; i++)
-    if (paper_figures[i].info.number == n) return &paper_figures[i];
-  return NULL;
-}
-
 /* Judge claim c: "not reproducible" when its figure failed, else the claim's function. */
 static void judge(const paper_claim_def *c, const paper_values *v, paper_claim_result *r) {
   memset(r, 0, sizeof *r);
@@ -72,43 +66,51 @@ static const char *css =
     "blockquote{margin:.4em 0;padding:.2em .8em;border-left:3px solid #bbb;color:#333;font-size:.95em}"
     "@media (max-width:40em){body{padding:0 .4em}table{font-size:.8em}}";
 
-afsim_status paper_report_write(const char *outdir, int quick, size_t nfig, const int *selected,
-                                const paper_fig_out *outs, const char *const *fig_status, const double *fig_wall,
-                                const double *fig_run_wall, const double *fig_run_cpu, const paper_values *values,
-                                afsim_paper_summary *sum, afsim_error *err);
-afsim_status paper_report_write(const char *outdir, int quick, size_t nfig, const int *selected,
-                                const paper_fig_out *outs, const char *const *fig_status, const double *fig_wall,
-                                const double *fig_run_wall, const double *fig_run_cpu, const paper_values *values,
-                                afsim_paper_summary *sum, afsim_error *err) {
-  /* claims of the selected figures */
-  paper_claim_result *res = calloc(paper_nclaims, sizeof *res);
-  int *use = calloc(paper_nclaims, sizeof *use);
-  if (!res || !use) {
-    free(res);
-    free(use);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "paper: out of memory");
+/* The claim's four texts, escaped by esc, separated by seps[0..2] (the JSON keys or the
+ * HTML cells between them). */
+static void claim_fields(FILE *f, void (*esc)(FILE *, const char *), const char *const seps[3],
+                         const afsim_paper_claim_info *ci, const paper_claim_result *r) {
+  const char *texts[4] = {ci->statement, ci->paper, r->afsim, ci->criterion};
+  for (int k = 0; k < 4; k++) {
+    if (k) fputs(seps[k - 1], f);
+    esc(f, texts[k]);
   }
+}
+
+/* Judge the claims of the selected figures (use[c] = 1 for those); counts in sum. */
+static void judge_selected(const paper_report_data *d, paper_claim_result *res, int *use, afsim_paper_summary *sum) {
   for (size_t c = 0; c < paper_nclaims; c++) {
-    for (size_t f = 0; f < nfig; f++)
-      if (selected[f] && paper_figures[f].info.number == paper_claims[c].info.figure) use[c] = 1;
+    for (size_t f = 0; f < d->nfig; f++)
+      if (d->selected[f] && paper_figures[f].info.number == paper_claims[c].info.figure) use[c] = 1;
     if (!use[c]) continue;
-    judge(&paper_claims[c], values, &res[c]);
+    judge(&paper_claims[c], d->values, &res[c]);
     sum->claims++;
     if (res[c].verdict == AFSIM_PAPER_REPRODUCED) sum->reproduced++;
     else if (res[c].verdict == AFSIM_PAPER_DIFFERS) sum->differs++;
     else sum->not_reproducible++;
   }
+}
 
-  /* claims.json */
-  snprintf(sum->claims_json, sizeof sum->claims_json, "%s/claims.json", outdir);
-  char tmp[AFSIM_PATH_LEN + 64];
-  snprintf(tmp, sizeof tmp, "%s.tmp", sum->claims_json);
+/* Open path.tmp for writing (renamed to path by close_renamed). */
+static FILE *open_tmp(const char *path, char *tmp, size_t len, afsim_error *err) {
+  snprintf(tmp, len, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
-  if (!f) {
-    free(res);
-    free(use);
-    return afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", tmp, strerror(errno));
-  }
+  if (!f) afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", tmp, strerror(errno));
+  return f;
+}
+
+static afsim_status close_renamed(FILE *f, const char *tmp, const char *path, afsim_error *err) {
+  if (fclose(f) != 0 || rename(tmp, path) != 0) return afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", path, strerror(errno));
+  return AFSIM_OK;
+}
+
+static afsim_status write_claims_json(const paper_report_data *d, const paper_claim_result *res, const int *use,
+                                      afsim_paper_summary *sum, afsim_error *err) {
+  snprintf(sum->claims_json, sizeof sum->claims_json, "%s/claims.json", d->outdir);
+  char tmp[AFSIM_PATH_LEN + 64];
+  FILE *f = open_tmp(sum->claims_json, tmp, sizeof tmp, err);
+  if (!f) return AFSIM_ERR_IO;
+  static const char *const seps[3] = {", \"paper\": ", ", \"afsim\": ", ", \"criterion\": "};
   fputs("[\n", f);
   int first = 1;
   for (size_t c = 0; c < paper_nclaims; c++) {
@@ -118,42 +120,24 @@ afsim_status paper_report_write(const char *outdir, int quick, size_t nfig, cons
     first = 0;
     json(f, ci->id);
     fprintf(f, ", \"figure\": %d, \"statement\": ", ci->figure);
-    json(f, ci->statement);
-    fputs(", \"paper\": ", f);
-    json(f, ci->paper);
-    fputs(", \"afsim\": ", f);
-    json(f, res[c].afsim);
-    fputs(", \"criterion\": ", f);
-    json(f, ci->criterion);
+    claim_fields(f, json, seps, ci, &res[c]);
     fputs(", \"verdict\": ", f);
     json(f, afsim_paper_verdict_name(res[c].verdict));
     fputs(", \"reason\": ", f);
     json(f, res[c].reason);
-    fprintf(f, ", \"quick\": %s}", quick ? "true" : "false");
+    fprintf(f, ", \"quick\": %s}", d->quick ? "true" : "false");
   }
   fputs("\n]\n", f);
-  if (fclose(f) != 0 || rename(tmp, sum->claims_json) != 0) {
-    free(res);
-    free(use);
-    return afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", sum->claims_json, strerror(errno));
-  }
+  return close_renamed(f, tmp, sum->claims_json, err);
+}
 
-  /* index.html */
-  snprintf(sum->index_html, sizeof sum->index_html, "%s/index.html", outdir);
-  snprintf(tmp, sizeof tmp, "%s.tmp", sum->index_html);
-  f = fopen(tmp, "w");
-  if (!f) {
-    free(res);
-    free(use);
-    return afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", tmp, strerror(errno));
-  }
-  const char *qb = quick ? " <span class=\"quick\">QUICK</span>" : "";
+static void html_head(FILE *f, const paper_report_data *d, const afsim_paper_summary *sum, const char *qb) {
   fprintf(f, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
              "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
              "<title>afsim: From Order to Chimeras, regenerated%s</title>\n<style>%s</style></head><body>\n",
-          quick ? " (quick)" : "", css);
+          d->quick ? " (quick)" : "", css);
   fprintf(f, "<h1>From Order to Chimeras, regenerated and judged by afsim %s%s</h1>\n", afsim_version(), qb);
-  if (quick)
+  if (d->quick)
     fputs("<p class=\"quick\">Quick run: every simulation at reduced final time, on a fixed grid "
           "(domain.refine = off; 2D grids coarser) that need not resolve the field, not the grid and time "
           "the paper's figure needs. Figures and verdicts below are a smoke test, not the paper's "
@@ -165,20 +149,24 @@ afsim_status paper_report_write(const char *outdir, int quick, size_t nfig, cons
           sum->figures, sum->figures_failed, sum->claims, sum->reproduced, sum->differs, sum->not_reproducible);
   fputs("<nav><h2 id=\"toc\">Contents</h2><ul><li><a href=\"#claims\">Claims</a></li>"
         "<li><a href=\"#timing\">Where the time goes</a></li>\n", f);
-  for (size_t i = 0; i < nfig; i++) {
-    if (!selected[i]) continue;
+  for (size_t i = 0; i < d->nfig; i++) {
+    if (!d->selected[i]) continue;
     const afsim_paper_figure_info *fi = &paper_figures[i].info;
     fprintf(f, "<li><a href=\"#fig%d\">Figure %d (<code>%s</code>): ", fi->number, fi->number, fi->label);
     html(f, fi->title);
-    fprintf(f, "</a>%s</li>\n", fig_status[i] ? " &mdash; <strong>failed</strong>" : "");
+    fprintf(f, "</a>%s</li>\n", d->fig_status[i] ? " &mdash; <strong>failed</strong>" : "");
   }
   fputs("</ul></nav>\n", f);
+}
 
+static void html_claims(FILE *f, const paper_report_data *d, const paper_claim_result *res, const int *use,
+                        const afsim_paper_summary *sum, const char *qb) {
+  static const char *const seps[3] = {"</td><td>", "</td><td>", "</td><td>"};
   fprintf(f, "<h2 id=\"claims\">Claims%s</h2>\n<div class=\"tablewrap\"><table id=\"claims-table\">"
              "<caption>%s%zu statements of the paper, judged from this run</caption>\n"
              "<thead><tr><th>id</th><th>fig.</th><th>the paper says</th><th>paper</th><th>afsim</th>"
              "<th>criterion</th><th>verdict</th><th>reason</th></tr></thead><tbody>\n",
-          qb, quick ? "QUICK run: " : "", sum->claims);
+          qb, d->quick ? "QUICK run: " : "", sum->claims);
   for (size_t c = 0; c < paper_nclaims; c++) {
     if (!use[c]) continue;
     const afsim_paper_claim_info *ci = &paper_claims[c].info;
@@ -188,158 +176,190 @@ afsim_status paper_report_write(const char *outdir, int quick, size_t nfig, cons
     fputs("<tr class=\"claim\"><td>", f);
     html(f, ci->id);
     fprintf(f, "</td><td><a href=\"#fig%d\">%d</a></td><td>", ci->figure, ci->figure);
-    html(f, ci->statement);
-    fputs("</td><td>", f);
-    html(f, ci->paper);
-    fputs("</td><td>", f);
-    html(f, res[c].afsim);
-    fputs("</td><td>", f);
-    html(f, ci->criterion);
+    claim_fields(f, html, seps, ci, &res[c]);
     fprintf(f, "</td><td class=\"verdict %s\">%s%s</td><td>", cls, afsim_paper_verdict_name(res[c].verdict),
-            quick ? " (quick)" : "");
+            d->quick ? " (quick)" : "");
     html(f, res[c].reason);
     fputs("</td></tr>\n", f);
   }
   fputs("</tbody></table></div>\n", f);
+}
 
-  /* where the time goes */
+static void html_timing(FILE *f, const paper_report_data *d, const afsim_paper_summary *sum) {
   fputs("<h2 id=\"timing\">Where the time goes</h2>\n<div class=\"tablewrap\"><table id=\"timing-table\"><thead><tr>"
         "<th>figure</th><th>runs: CPU (s)</th><th>runs: wall (s)</th><th>drawing: wall (s)</th></tr></thead><tbody>\n",
         f);
   double tc = 0, tw = 0, td = 0;
-  for (size_t i = 0; i < nfig; i++) {
-    if (!selected[i]) continue;
-    double d = isfinite(fig_wall[i]) ? fig_wall[i] : 0;
+  for (size_t i = 0; i < d->nfig; i++) {
+    if (!d->selected[i]) continue;
+    double w = isfinite(d->fig_wall[i]) ? d->fig_wall[i] : 0;
     fprintf(f, "<tr><td><a href=\"#fig%d\">%d</a></td><td>%.1f</td><td>%.1f</td><td>%.1f</td></tr>\n",
-            paper_figures[i].info.number, paper_figures[i].info.number, fig_run_cpu[i], fig_run_wall[i], d);
-    tc += fig_run_cpu[i], tw += fig_run_wall[i], td += d;
+            paper_figures[i].info.number, paper_figures[i].info.number, d->fig_run_cpu[i], d->fig_run_wall[i], w);
+    tc += d->fig_run_cpu[i], tw += d->fig_run_wall[i], td += w;
   }
   fprintf(f, "<tr><td>sum (a run shared by figures counts in each)</td><td>%.1f</td><td>%.1f</td><td>%.1f</td></tr>"
              "</tbody></table></div>\n<p>CPU seconds are those of each run's own process (load-independent); wall "
              "seconds depend on the machine's load. Cached runs keep the times of the call that computed them.</p>\n",
           tc, tw, td);
+  fprintf(f, "<p id=\"cpu-total\">Every job of this report (runs and drawing, each counted once): %.1f CPU s, the "
+             "longest %.1f s; computed by this call: %.1f CPU s in %.1f s wall. On %d idle cores (this call's "
+             "--jobs) the scheduler's order replayed with these CPU times takes %.0f s.</p>\n",
+          sum->cpu_all_s, sum->cpu_longest_s, sum->cpu_s, sum->wall_s, sum->quiet_slots, sum->quiet_estimate_s);
+}
 
-  for (size_t i = 0; i < nfig; i++) {
-    if (!selected[i]) continue;
-    const paper_figure_def *fd = &paper_figures[i];
-    const afsim_paper_figure_info *fi = &fd->info;
-    fprintf(f, "<section id=\"fig%d\"><h2>Figure %d (<code>%s</code>): ", fi->number, fi->number, fi->label);
-    html(f, fi->title);
-    fprintf(f, "%s</h2>\n", qb);
-    if (fig_status[i]) {
-      fputs("<p class=\"failed\"><strong>Failed:</strong> ", f);
-      html(f, fig_status[i]);
-      fputs("</p>\n", f);
+/* The grid the solver needed, from a run's meta values. */
+static void run_grid(const paper_run_def *r, const paper_values *m, char *grid, size_t len) {
+  if (r->kind != PAPER_SIM) return;
+  double nmax = paper_val(m, "N_used_max"), tail = paper_val(m, "tail_fraction_max");
+  if (isfinite(nmax) && isfinite(paper_val(m, "Nx")))
+    snprintf(grid, len, "solver grid up to %g x %g (refine = auto, %g refinements); tail %.2g", nmax,
+             paper_val(m, "Ny_used_max"), paper_val(m, "refinements"), paper_val(m, "solver_tail_max"));
+  else if (isfinite(nmax))
+    snprintf(grid, len, "solver grid up to N = %g (refine = auto, %g refinements); tail %.2g", nmax,
+             paper_val(m, "refinements"), paper_val(m, "solver_tail_max"));
+  else if (isfinite(paper_val(m, "Nx")))
+    snprintf(grid, len, "Nx x Ny = %g x %g (fixed); spectral tail %.2g", paper_val(m, "Nx"), paper_val(m, "Ny"),
+             tail);
+  else
+    snprintf(grid, len, "N = %g (fixed); spectral tail %.2g", paper_val(m, "N"), tail);
+}
+
+/* A run's status over its jobs ("complete", the failure, or the sweep's count of failed runs). */
+static void run_status(const paper_run_def *r, size_t nj, size_t nfail, char *status, size_t len) {
+  if (!status[0]) snprintf(status, len, "%s", nj > 1 ? "all complete" : "complete");
+  if (nj > 1 && nfail) {
+    char s2[600];
+    snprintf(s2, sizeof s2, "%zu of %zu jobs failed, e.g. %.400s", nfail, nj, status);
+    snprintf(status, len, "%.500s", s2);
+  } else if (nj > 1 && r->kind == PAPER_SWEEP) {
+    size_t bad = 0;
+    for (size_t jx = 0; jx < nj; jx++) {
+      const paper_values *m = paper_run_meta(r->id, jx);
+      if (m && paper_val(m, "status") != 0) bad++;
     }
-    fputs("<blockquote><strong>The paper's caption:</strong> ", f);
-    html(f, fi->caption);
-    fputs("</blockquote>\n<div class=\"panels\">\n", f);
-    for (size_t p = 0; p < outs[i].npanels; p++) {
-      fputs("<figure><img src=\"", f);
-      html(f, outs[i].panels[p].file);
-      fputs("\" alt=\"", f);
-      html(f, outs[i].panels[p].alt);
-      if (quick) fputs(" (quick run)", f);
-      fputs("\"><figcaption>", f);
-      html(f, outs[i].panels[p].alt);
-      fprintf(f, "%s</figcaption></figure>\n", quick ? " <span class=\"quick\">QUICK</span>" : "");
-    }
-    fputs("</div>\n", f);
-    if (outs[i].notes[0]) {
-      fputs("<p><strong>afsim:</strong> ", f);
-      html(f, outs[i].notes);
-      fputs("</p>\n", f);
-    }
-    /* runs: command, grid the solver needed, wall time */
-    double dcpu = paper_val(&outs[i].values, "draw_cpu_s");
-    fprintf(f, "<p>Regenerate: <code>afsim paper --only %d%s -o DIR</code>. Wall time: runs %.1f s "
-               "(shared runs counted in each figure; CPU %.1f s), drawing %.1f s (CPU %.1f s).</p>\n",
-            fi->number, quick ? " --quick" : "", fig_run_wall[i], fig_run_cpu[i], isfinite(fig_wall[i]) ? fig_wall[i] : 0.0,
-            isfinite(dcpu) ? dcpu : 0.0);
-    if (fd->runs[0]) {
-      fputs("<div class=\"tablewrap\"><table class=\"runs\"><thead><tr><th>run</th><th>command</th><th>grid the "
-            "solver needed</th><th>status</th><th>wall (s)</th><th>CPU (s)</th><th>cache</th></tr></thead><tbody>\n",
-            f);
-      for (size_t k = 0; fd->runs[k]; k++) {
-        const paper_run_def *r = paper_run_lookup(fd->runs[k]);
-        if (!r) continue;
-        char cmd[4096];
-        paper_run_command(r, quick, cmd, sizeof cmd);
-        size_t nj = paper_run_jobs(r->id);
-        double wall = 0, cpu = 0;
-        size_t nfail = 0;
-        char grid[256] = "";
-        char status[512] = "";
-        for (size_t jx = 0; jx < nj; jx++) {
-          const paper_values *m = paper_run_meta(r->id, jx);
-          if (!m) {
-            nfail++;
-            snprintf(status, sizeof status, "not computed");
-            continue;
-          }
-          double w = paper_val(m, "wall_s"), c = paper_val(m, "cpu_s");
-          if (isfinite(w)) wall += w;
-          if (isfinite(c)) cpu += c;
-          const paper_value *fv = paper_values_get(m, "failed");
-          if (fv && fv->x != 0) {
-            nfail++;
-            snprintf(status, sizeof status, "failed: %s", fv->text);
-          }
-          if (jx == 0 && r->kind == PAPER_SIM) {
-            double nmax = paper_val(m, "N_used_max"), tail = paper_val(m, "tail_fraction_max");
-            if (isfinite(nmax) && isfinite(paper_val(m, "Nx")))
-              snprintf(grid, sizeof grid, "solver grid up to %g x %g (refine = auto, %g refinements); tail %.2g",
-                       nmax, paper_val(m, "Ny_used_max"), paper_val(m, "refinements"), paper_val(m, "solver_tail_max"));
-            else if (isfinite(nmax))
-              snprintf(grid, sizeof grid, "solver grid up to N = %g (refine = auto, %g refinements); tail %.2g", nmax,
-                       paper_val(m, "refinements"), paper_val(m, "solver_tail_max"));
-            else if (isfinite(paper_val(m, "Nx")))
-              snprintf(grid, sizeof grid, "Nx x Ny = %g x %g (fixed); spectral tail %.2g", paper_val(m, "Nx"),
-                       paper_val(m, "Ny"), tail);
-            else
-              snprintf(grid, sizeof grid, "N = %g (fixed); spectral tail %.2g", paper_val(m, "N"), tail);
-          }
-        }
-        if (!status[0]) snprintf(status, sizeof status, "%s", nj > 1 ? "all complete" : "complete");
-        if (nj > 1 && nfail) {
-          char s2[600];
-          snprintf(s2, sizeof s2, "%zu of %zu jobs failed, e.g. %.400s", nfail, nj, status);
-          snprintf(status, sizeof status, "%.500s", s2);
-        } else if (nj > 1 && r->kind == PAPER_SWEEP) {
-          size_t bad = 0;
-          for (size_t jx = 0; jx < nj; jx++) {
-            const paper_values *m = paper_run_meta(r->id, jx);
-            if (m && paper_val(m, "status") != 0) bad++;
-          }
-          snprintf(status, sizeof status, "%zu runs, %zu of them failed (blow-up; recorded as results)", nj, bad);
-        }
-        if (!grid[0]) snprintf(grid, sizeof grid, "%s", r->kind == PAPER_SWEEP ? "N = 512 (fixed) per run" : "-");
-        fputs("<tr><td>", f);
-        html(f, r->id);
-        fputs("</td><td><code>", f);
-        html(f, cmd);
-        fputs("</code></td><td>", f);
-        html(f, grid);
-        fputs("</td><td>", f);
-        html(f, status);
-        const char *base = paper_run_base(r->id);
-        const char *slash = base ? strrchr(base, '/') : NULL;
-        fprintf(f, "</td><td>%.1f</td><td>%.1f</td><td><code>cache/%s%s</code></td></tr>\n", wall, cpu, slash ? slash + 1 : "?",
-                nj > 1 ? "... (one per job)" : "");
-      }
-      fputs("</tbody></table></div>\n", f);
-    }
-    fputs("<p><a href=\"#toc\">contents</a> &middot; <a href=\"#claims\">claims</a></p></section>\n", f);
+    snprintf(status, len, "%zu runs, %zu of them failed (blow-up; recorded as results)", nj, bad);
   }
+}
+
+/* One row of a figure's run table: command, grid the solver needed, status, times, cache file. */
+static void html_run_row(FILE *f, const paper_run_def *r, int quick) {
+  char cmd[4096];
+  paper_run_command(r, quick, cmd, sizeof cmd);
+  size_t nj = paper_run_jobs(r->id), nfail = 0;
+  double wall = 0, cpu = 0;
+  char grid[256] = "", status[512] = "";
+  for (size_t jx = 0; jx < nj; jx++) {
+    const paper_values *m = paper_run_meta(r->id, jx);
+    if (!m) {
+      nfail++;
+      snprintf(status, sizeof status, "not computed");
+      continue;
+    }
+    double w = paper_val(m, "wall_s"), c = paper_val(m, "cpu_s");
+    if (isfinite(w)) wall += w;
+    if (isfinite(c)) cpu += c;
+    const paper_value *fv = paper_values_get(m, "failed");
+    if (fv && fv->x != 0) {
+      nfail++;
+      snprintf(status, sizeof status, "failed: %s", fv->text);
+    }
+    if (jx == 0) run_grid(r, m, grid, sizeof grid);
+  }
+  run_status(r, nj, nfail, status, sizeof status);
+  if (!grid[0]) snprintf(grid, sizeof grid, "%s", r->kind == PAPER_SWEEP ? "N = 512 (fixed) per run" : "-");
+  const char *cells[4] = {r->id, cmd, grid, status};
+  static const char *const open[4] = {"<tr><td>", "</td><td><code>", "</code></td><td>", "</td><td>"};
+  for (int k = 0; k < 4; k++) {
+    fputs(open[k], f);
+    html(f, cells[k]);
+  }
+  const char *base = paper_run_base(r->id);
+  const char *slash = base ? strrchr(base, '/') : NULL;
+  fprintf(f, "</td><td>%.1f</td><td>%.1f</td><td><code>cache/%s%s</code></td></tr>\n", wall, cpu,
+          slash ? slash + 1 : "?", nj > 1 ? "... (one per job)" : "");
+}
+
+static void html_figure(FILE *f, const paper_report_data *d, size_t i, const char *qb) {
+  const paper_figure_def *fd = &paper_figures[i];
+  const afsim_paper_figure_info *fi = &fd->info;
+  const paper_fig_out *out = &d->outs[i];
+  fprintf(f, "<section id=\"fig%d\"><h2>Figure %d (<code>%s</code>): ", fi->number, fi->number, fi->label);
+  html(f, fi->title);
+  fprintf(f, "%s</h2>\n", qb);
+  if (d->fig_status[i]) {
+    fputs("<p class=\"failed\"><strong>Failed:</strong> ", f);
+    html(f, d->fig_status[i]);
+    fputs("</p>\n", f);
+  }
+  fputs("<blockquote><strong>The paper's caption:</strong> ", f);
+  html(f, fi->caption);
+  fputs("</blockquote>\n<div class=\"panels\">\n", f);
+  for (size_t p = 0; p < out->npanels; p++) {
+    fputs("<figure><img src=\"", f);
+    html(f, out->panels[p].file);
+    fputs("\" alt=\"", f);
+    html(f, out->panels[p].alt);
+    if (d->quick) fputs(" (quick run)", f);
+    fputs("\"><figcaption>", f);
+    html(f, out->panels[p].alt);
+    fprintf(f, "%s</figcaption></figure>\n", d->quick ? " <span class=\"quick\">QUICK</span>" : "");
+  }
+  fputs("</div>\n", f);
+  if (out->notes[0]) {
+    fputs("<p><strong>afsim:</strong> ", f);
+    html(f, out->notes);
+    fputs("</p>\n", f);
+  }
+  double dcpu = paper_val(&out->values, "draw_cpu_s"), dw = d->fig_wall[i];
+  fprintf(f, "<p>Regenerate: <code>afsim paper --only %d%s -o DIR</code>. Wall time: runs %.1f s "
+             "(shared runs counted in each figure; CPU %.1f s), drawing %.1f s (CPU %.1f s).</p>\n",
+          fi->number, d->quick ? " --quick" : "", d->fig_run_wall[i], d->fig_run_cpu[i], isfinite(dw) ? dw : 0.0,
+          isfinite(dcpu) ? dcpu : 0.0);
+  if (fd->runs[0]) {
+    fputs("<div class=\"tablewrap\"><table class=\"runs\"><thead><tr><th>run</th><th>command</th><th>grid the "
+          "solver needed</th><th>status</th><th>wall (s)</th><th>CPU (s)</th><th>cache</th></tr></thead><tbody>\n",
+          f);
+    for (size_t k = 0; fd->runs[k]; k++) {
+      const paper_run_def *r = paper_run_lookup(fd->runs[k]);
+      if (r) html_run_row(f, r, d->quick);
+    }
+    fputs("</tbody></table></div>\n", f);
+  }
+  fputs("<p><a href=\"#toc\">contents</a> &middot; <a href=\"#claims\">claims</a></p></section>\n", f);
+}
+
+static afsim_status write_index(const paper_report_data *d, const paper_claim_result *res, const int *use,
+                                afsim_paper_summary *sum, afsim_error *err) {
+  snprintf(sum->index_html, sizeof sum->index_html, "%s/index.html", d->outdir);
+  char tmp[AFSIM_PATH_LEN + 64];
+  FILE *f = open_tmp(sum->index_html, tmp, sizeof tmp, err);
+  if (!f) return AFSIM_ERR_IO;
+  const char *qb = d->quick ? " <span class=\"quick\">QUICK</span>" : "";
+  html_head(f, d, sum, qb);
+  html_claims(f, d, res, use, sum, qb);
+  html_timing(f, d, sum);
+  for (size_t i = 0; i < d->nfig; i++)
+    if (d->selected[i]) html_figure(f, d, i, qb);
   fputs("<p>Grid column: the largest grid the solver used (domain.refine = auto refines until the spectral tail "
         "of A and I, the share of the energy in the top third of the wavenumbers, is below domain.refine_tol = "
         "1e-6 and I, A stay non-negative; samples are stored on the example's grid), or, for runs on a fixed grid "
         "(domain.refine = off), that grid with its largest spectral tail fraction.</p>\n</body></html>\n",
         f);
-  (void)figure_by_number;
+  return close_renamed(f, tmp, sum->index_html, err);
+}
+
+afsim_status paper_report_write(const paper_report_data *d, afsim_paper_summary *sum, afsim_error *err) {
+  paper_claim_result *res = calloc(paper_nclaims, sizeof *res);
+  int *use = calloc(paper_nclaims, sizeof *use);
+  afsim_status st;
+  if (!res || !use) {
+    st = afsim_error_set(err, AFSIM_ERR_NOMEM, "paper: out of memory");
+  } else {
+    judge_selected(d, res, use, sum);
+    st = write_claims_json(d, res, use, sum, err);
+    if (st == AFSIM_OK) st = write_index(d, res, use, sum, err);
+  }
   free(res);
   free(use);
-  if (fclose(f) != 0 || rename(tmp, sum->index_html) != 0)
-    return afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", sum->index_html, strerror(errno));
-  return AFSIM_OK;
+  return st;
 }

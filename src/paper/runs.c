@@ -163,7 +163,7 @@ static const char *spec_of(const paper_run_def *r, int quick) {
 }
 
 /* Sweep plan of a run (spec's ';'-separated axes). */
-static afsim_status sweep_plan(const paper_run_def *r, int quick, afsim_sweep_plan **plan, afsim_error *err) {
+afsim_status paper_run_sweep_plan(const paper_run_def *r, int quick, afsim_sweep_plan **plan, afsim_error *err) {
   afsim_config base;
   afsim_config_defaults(&base);
   afsim_status st = apply_sets(&base, r->sets, err);
@@ -200,7 +200,7 @@ afsim_status paper_run_count(const paper_run_def *r, int quick, size_t *count, a
   *count = 1;
   if (r->kind == PAPER_SWEEP) {
     afsim_sweep_plan *plan;
-    afsim_status st = sweep_plan(r, quick, &plan, err);
+    afsim_status st = paper_run_sweep_plan(r, quick, &plan, err);
     if (st != AFSIM_OK) return st;
     *count = plan->nruns;
     afsim_sweep_plan_free(plan);
@@ -282,23 +282,43 @@ static afsim_status write_meta(const char *base, paper_values *vs, afsim_error *
   return paper_meta_write(path, vs, err);
 }
 
+/* What every simulation job shares: its result file DIR/cache/HASH.h5, the error of the
+ * call and its start time. */
+typedef struct job_call {
+  char file[AFSIM_PATH_LEN + 16];
+  afsim_error e;
+  double t0;
+} job_call;
+
+static void job_call_start(job_call *c, const char *base) {
+  snprintf(c->file, sizeof c->file, "%s.h5", base);
+  afsim_error_clear(&c->e);
+  c->t0 = afsim_wall_time();
+}
+
+/* The outcome of the call into vs: a run that stopped (AFSIM_ERR_RUN: a blow-up, not
+ * resolved) is a result, recorded with its message as "failed" (failed_value) and the
+ * wall time; any other error is the job's error (returned, vs untouched). */
+static afsim_status job_call_outcome(const job_call *c, afsim_status st, double failed_value, paper_values *vs,
+                                     afsim_error *err) {
+  if (st != AFSIM_OK && st != AFSIM_ERR_RUN) return afsim_error_set(err, st, "%s", c->e.msg);
+  paper_values_put(vs, "failed", failed_value, st == AFSIM_OK ? "complete" : c->e.msg);
+  paper_values_put(vs, "wall_s", afsim_wall_time() - c->t0, NULL);
+  return AFSIM_OK;
+}
+
 static afsim_status exec_sim(const paper_run_def *r, int quick, const char *base, afsim_error *err) {
   afsim_config cfg;
   afsim_status st = paper_run_config(r, quick, &cfg, err);
   if (st != AFSIM_OK) return st;
-  char file[AFSIM_PATH_LEN + 16];
-  snprintf(file, sizeof file, "%s.h5", base);
-  afsim_run_opts ro = {.output = file, .png = ""};
+  job_call c;
+  job_call_start(&c, base);
+  afsim_run_opts ro = {.output = c.file, .png = ""};
   afsim_run_result res;
   memset(&res, 0, sizeof res);
-  afsim_error e;
-  afsim_error_clear(&e);
-  double t0 = afsim_wall_time();
-  st = afsim_simulate(&cfg, &ro, &res, &e);
-  if (st != AFSIM_OK && st != AFSIM_ERR_RUN) return afsim_error_set(err, st, "%s", e.msg);
+  st = afsim_simulate(&cfg, &ro, &res, &c.e);
   paper_values vs = {0};
-  paper_values_put(&vs, "failed", st == AFSIM_OK ? 0 : 1, st == AFSIM_OK ? "complete" : e.msg);
-  paper_values_put(&vs, "wall_s", afsim_wall_time() - t0, NULL);
+  if ((st = job_call_outcome(&c, st, st == AFSIM_OK ? 0 : 1, &vs, err)) != AFSIM_OK) return st;
   paper_values_put(&vs, "A_min", res.A_min, NULL);
   paper_values_put(&vs, "A_max", res.A_max, NULL);
   paper_values_put(&vs, "tail_fraction_max", res.tail_fraction_max, NULL);
@@ -333,21 +353,18 @@ static afsim_status exec_galerkin(const paper_run_def *r, int quick, const char 
   sscanf(r->spec, "%d %31s %d", &modes, variant, &mean);
   afsim_galerkin_run_opts go = {.modes = modes, .mean = mean, .transient = NAN};
   if ((st = afsim_galerkin_variant_lookup(variant, &go.variant, err)) != AFSIM_OK) return st;
-  char file[AFSIM_PATH_LEN + 16];
-  snprintf(file, sizeof file, "%s.h5", base);
-  go.output = file;
+  job_call c;
+  job_call_start(&c, base);
+  go.output = c.file;
   go.png_prefix = base;
   afsim_galerkin_run_result res;
   memset(&res, 0, sizeof res);
-  afsim_error e;
-  afsim_error_clear(&e);
-  double t0 = afsim_wall_time();
-  st = afsim_galerkin_simulate(&cfg, &go, &res, &e);
-  if (st != AFSIM_OK && st != AFSIM_ERR_RUN) return afsim_error_set(err, st, "%s", e.msg);
+  st = afsim_galerkin_simulate(&cfg, &go, &res, &c.e);
+  int diverged = st != AFSIM_OK;
   paper_values vs = {0};
-  paper_values_put(&vs, "failed", 0, st == AFSIM_OK ? "complete" : e.msg);
-  paper_values_put(&vs, "diverged", st == AFSIM_OK ? 0 : 1, NULL);
-  paper_values_put(&vs, "wall_s", afsim_wall_time() - t0, NULL);
+  /* a diverging reduced model is a result of the figure (its regime), not a failed run */
+  if ((st = job_call_outcome(&c, st, 0, &vs, err)) != AFSIM_OK) return st;
+  paper_values_put(&vs, "diverged", diverged, NULL);
   paper_values_put(&vs, "regime", res.regime.regime, afsim_regime_name(res.regime.regime));
   paper_values_put(&vs, "period", res.regime.period, NULL);
   paper_values_put(&vs, "A_min", res.A_min, NULL);
@@ -361,7 +378,7 @@ static afsim_status exec_galerkin(const paper_run_def *r, int quick, const char 
 
 static afsim_status exec_sweep(const paper_run_def *r, size_t index, int quick, const char *base, afsim_error *err) {
   afsim_sweep_plan *plan;
-  afsim_status st = sweep_plan(r, quick, &plan, err);
+  afsim_status st = paper_run_sweep_plan(r, quick, &plan, err);
   if (st != AFSIM_OK) return st;
   afsim_sweep_record rec;
   double t0 = afsim_wall_time();
@@ -437,7 +454,7 @@ char *paper_run_key_text(const paper_run_def *r, size_t index, int quick, afsim_
   char *ini = NULL;
   if (r->kind == PAPER_SWEEP) {
     afsim_sweep_plan *plan;
-    if (sweep_plan(r, quick, &plan, err) != AFSIM_OK) return NULL;
+    if (paper_run_sweep_plan(r, quick, &plan, err) != AFSIM_OK) return NULL;
     afsim_config c;
     if (afsim_sweep_run_config(plan, index, &c, err) == AFSIM_OK) ini = afsim_config_to_ini(&c);
     char fp[64];

@@ -19,10 +19,6 @@
 #include "afsim/paper.h"
 #include "paper_internal.h"
 
-afsim_status paper_report_write(const char *outdir, int quick, size_t nfig, const int *selected,
-                                const paper_fig_out *outs, const char *const *fig_status, const double *fig_wall,
-                                const double *fig_run_wall, const double *fig_run_cpu, const paper_values *values,
-                                afsim_paper_summary *sum, afsim_error *err);
 
 typedef enum job_state { JOB_WAITING = 0, JOB_RUNNING, JOB_DONE, JOB_FAILED } job_state;
 
@@ -38,6 +34,7 @@ typedef struct paper_job {
   int cached;
   pid_t pid;
   double t_start, wall;
+  double cpu; /* user + sys seconds of its child (wait4) */
   char msg[AFSIM_MSG_LEN];
   paper_values meta;
 } paper_job;
@@ -340,48 +337,59 @@ static int deps_state(const paper_job *jobs, size_t njobs, const paper_job *fj, 
 
 static double now_s(void) { return afsim_wall_time(); }
 
-afsim_status afsim_paper_generate(const afsim_paper_opts *o, afsim_paper_summary *sum, afsim_error *err) {
-  memset(sum, 0, sizeof *sum);
-  double t_begin = now_s();
-  if (!o->outdir || !*o->outdir) return afsim_error_set(err, AFSIM_ERR_INPUT, "paper: no output directory");
-  int selected[64];
-  afsim_status st = parse_only(o->only, selected, err);
-  if (st != AFSIM_OK) return st;
-  /* Build the jobs before anything is written (bad tables are input errors). */
-  size_t cap = 256, njobs = 0;
-  paper_job *jobs = calloc(cap, sizeof *jobs);
-  if (!jobs) return afsim_error_set(err, AFSIM_ERR_NOMEM, "paper: out of memory");
-  char cache[AFSIM_PATH_LEN + 16];
-  snprintf(cache, sizeof cache, "%s/cache", o->outdir);
-  for (size_t ri = 0; ri < paper_nruns && st == AFSIM_OK; ri++) {
+static double rusage_cpu(const struct rusage *ru) {
+  return (double)ru->ru_utime.tv_sec + 1e-6 * (double)ru->ru_utime.tv_usec + (double)ru->ru_stime.tv_sec +
+         1e-6 * (double)ru->ru_stime.tv_usec;
+}
+
+/* ---- the job list ---- */
+
+typedef struct job_list {
+  paper_job *jobs;
+  size_t n, cap;
+  size_t nrun;          /* jobs[0 .. nrun) are runs, the rest figures */
+  size_t fig_job[64];   /* figure f's job (selected figures only) */
+} job_list;
+
+/* A new zeroed job at the end of the list (NULL: out of memory, err set). */
+static paper_job *job_add(job_list *l, afsim_error *err) {
+  if (l->n == l->cap) {
+    size_t cap = l->cap ? 2 * l->cap : 256;
+    paper_job *nj = realloc(l->jobs, cap * sizeof *nj);
+    if (!nj) {
+      afsim_error_set(err, AFSIM_ERR_NOMEM, "paper: out of memory");
+      return NULL;
+    }
+    memset(nj + l->cap, 0, (cap - l->cap) * sizeof *nj);
+    l->jobs = nj;
+    l->cap = cap;
+  }
+  return &l->jobs[l->n++];
+}
+
+static int run_needed(const paper_run_def *r, const int *selected) {
+  for (size_t f = 0; f < paper_nfigures; f++)
+    if (selected[f])
+      for (size_t k = 0; paper_figures[f].runs[k]; k++)
+        if (strcmp(paper_figures[f].runs[k], r->id) == 0) return 1;
+  return 0;
+}
+
+/* One job per job of every run a selected figure needs, keyed by the hash of its key text. */
+static afsim_status add_run_jobs(job_list *l, const char *cache, int quick, const int *selected, afsim_error *err) {
+  for (size_t ri = 0; ri < paper_nruns; ri++) {
     const paper_run_def *r = &paper_runs[ri];
-    int needed = 0;
-    for (size_t f = 0; f < paper_nfigures && !needed; f++)
-      if (selected[f])
-        for (size_t k = 0; paper_figures[f].runs[k]; k++)
-          if (strcmp(paper_figures[f].runs[k], r->id) == 0) needed = 1;
-    if (!needed) continue;
+    if (!run_needed(r, selected)) continue;
     size_t count;
-    if ((st = paper_run_count(r, o->quick, &count, err)) != AFSIM_OK) break;
+    afsim_status st = paper_run_count(r, quick, &count, err);
+    if (st != AFSIM_OK) return st;
     for (size_t k = 0; k < count; k++) {
-      if (njobs == cap) {
-        paper_job *nj = realloc(jobs, 2 * cap * sizeof *jobs);
-        if (!nj) {
-          st = afsim_error_set(err, AFSIM_ERR_NOMEM, "paper: out of memory");
-          break;
-        }
-        memset(nj + cap, 0, cap * sizeof *nj);
-        jobs = nj;
-        cap *= 2;
-      }
-      paper_job *j = &jobs[njobs++];
+      paper_job *j = job_add(l, err);
+      if (!j) return AFSIM_ERR_NOMEM;
       j->run = r;
       j->index = k;
-      char *key = paper_run_key_text(r, k, o->quick, err);
-      if (!key) {
-        st = AFSIM_ERR_INPUT;
-        break;
-      }
+      char *key = paper_run_key_text(r, k, quick, err);
+      if (!key) return AFSIM_ERR_INPUT;
       paper_hash(key, j->hash);
       free(key);
       snprintf(j->base, sizeof j->base, "%.990s/%s", cache, j->hash);
@@ -389,269 +397,429 @@ afsim_status afsim_paper_generate(const afsim_paper_opts *o, afsim_paper_summary
         snprintf(j->name, sizeof j->name, "%s[%zu]", r->id, k);
       else
         snprintf(j->name, sizeof j->name, "%s", r->id);
-      j->cost = o->quick ? r->cost / 20 : r->cost;
+      j->cost = quick ? r->cost / 20 : r->cost;
     }
   }
-  if (st != AFSIM_OK) {
-    free(jobs);
-    return st;
-  }
-  size_t nrunjobs = njobs;
-  /* figure jobs: hash of the figure, mode, version and its runs' hashes */
-  size_t fig_job[64];
+  l->nrun = l->n;
+  return AFSIM_OK;
+}
+
+/* One job per selected figure: hash of the figure, mode, version and its runs' hashes. */
+static afsim_status add_figure_jobs(job_list *l, const char *cache, int quick, const int *selected, afsim_error *err) {
   for (size_t f = 0; f < paper_nfigures; f++) {
     if (!selected[f]) continue;
-    if (njobs == cap) {
-      paper_job *nj = realloc(jobs, 2 * cap * sizeof *jobs);
-      if (!nj) {
-        free(jobs);
-        return afsim_error_set(err, AFSIM_ERR_NOMEM, "paper: out of memory");
-      }
-      memset(nj + cap, 0, cap * sizeof *nj);
-      jobs = nj;
-      cap *= 2;
-    }
-    paper_job *fj = &jobs[njobs];
+    paper_job *fj = job_add(l, err);
+    if (!fj) return AFSIM_ERR_NOMEM;
     fj->figure = f;
     char key[8192];
-    snprintf(key, sizeof key, "afsim %s figure %d quick %d", afsim_version(), paper_figures[f].info.number, o->quick);
+    snprintf(key, sizeof key, "afsim %s figure %d quick %d", afsim_version(), paper_figures[f].info.number, quick);
     for (size_t k = 0; paper_figures[f].runs[k]; k++)
-      for (size_t i = 0; i < nrunjobs; i++)
-        if (strcmp(jobs[i].run->id, paper_figures[f].runs[k]) == 0) {
+      for (size_t i = 0; i < l->nrun; i++)
+        if (strcmp(l->jobs[i].run->id, paper_figures[f].runs[k]) == 0) {
           size_t used = strlen(key);
-          snprintf(key + used, sizeof key - used, " %s", jobs[i].hash);
+          snprintf(key + used, sizeof key - used, " %s", l->jobs[i].hash);
         }
     paper_hash(key, fj->hash);
     snprintf(fj->base, sizeof fj->base, "%.990s/fig-%s", cache, fj->hash);
     snprintf(fj->name, sizeof fj->name, "figure %d", paper_figures[f].info.number);
     fj->cost = 0.5;
-    fig_job[f] = njobs++;
+    l->fig_job[f] = (size_t)(fj - l->jobs);
   }
+  return AFSIM_OK;
+}
 
-  if (!make_dir(o->outdir) || !make_dir(cache)) {
-    free(jobs);
-    return afsim_error_set(err, AFSIM_ERR_IO, "%s: cannot create (%s)", cache, strerror(errno));
+/* Whether a job's results are in the cache (a figure also needs every panel file); clears
+ * its old error file, and with force its meta file. */
+static int job_cached(const paper_job *j, const char *outdir, int force) {
+  char meta[AFSIM_PATH_LEN + 16], errf[AFSIM_PATH_LEN + 16];
+  snprintf(meta, sizeof meta, "%s.meta", j->base);
+  snprintf(errf, sizeof errf, "%s.err", j->base);
+  remove(errf);
+  if (force) {
+    remove(meta);
+    return 0;
   }
+  if (!file_exists(meta)) return 0;
+  if (j->run) return 1;
+  paper_values vs = {0};
+  afsim_error e;
+  int ok = paper_meta_read(meta, &vs, &e) == AFSIM_OK;
+  for (size_t k = 0; ok && k < vs.n; k++)
+    if (strncmp(vs.v[k].name, "panel:", 6) == 0) {
+      char p[AFSIM_PATH_LEN + 200];
+      snprintf(p, sizeof p, "%s/%s", outdir, vs.v[k].name + 6);
+      if (!file_exists(p)) ok = 0;
+    }
+  paper_values_free(&vs);
+  return ok;
+}
 
-  /* cached jobs */
-  size_t ncached = 0;
-  for (size_t i = 0; i < njobs; i++) {
-    paper_job *j = &jobs[i];
-    char meta[AFSIM_PATH_LEN + 16], errf[AFSIM_PATH_LEN + 16];
-    snprintf(meta, sizeof meta, "%s.meta", j->base);
-    snprintf(errf, sizeof errf, "%s.err", j->base);
-    remove(errf);
-    if (o->force) {
-      remove(meta);
+/* ---- the scheduler ---- */
+
+typedef struct sched {
+  paper_job *jobs;
+  size_t njobs, nrun;
+  int maxjobs;
+  size_t done, failed, running, ncached;
+  double est_done, act_done, last_report, t_begin;
+  const char *last;
+} sched;
+
+/* Figures whose runs failed fail with the run's message. */
+static void fail_blocked_figures(sched *s) {
+  for (size_t i = s->nrun; i < s->njobs; i++) {
+    paper_job *j = &s->jobs[i];
+    if (j->state != JOB_WAITING) continue;
+    char msg[AFSIM_MSG_LEN];
+    if (deps_state(s->jobs, s->njobs, j, msg, sizeof msg) < 0) {
+      j->state = JOB_FAILED;
+      snprintf(j->msg, sizeof j->msg, "%s", msg);
+      s->done++, s->failed++;
+    }
+  }
+}
+
+/* The next job: a ready figure first, else the waiting run of largest expected cost. */
+static paper_job *pick_job(const sched *s) {
+  for (size_t i = s->nrun; i < s->njobs; i++)
+    if (s->jobs[i].state == JOB_WAITING && deps_state(s->jobs, s->njobs, &s->jobs[i], NULL, 0) == 1)
+      return &s->jobs[i];
+  paper_job *pick = NULL;
+  for (size_t k = 0; k < s->nrun; k++)
+    if (s->jobs[k].state == JOB_WAITING && (!pick || s->jobs[k].cost > pick->cost)) pick = &s->jobs[k];
+  return pick;
+}
+
+static void start_jobs(sched *s) {
+  while ((int)s->running < s->maxjobs) {
+    paper_job *pick = pick_job(s);
+    if (!pick) break;
+    pid_t pid = fork();
+    if (pid < 0) {
+      pick->state = JOB_FAILED;
+      snprintf(pick->msg, sizeof pick->msg, "fork: %s", strerror(errno));
+      s->done++, s->failed++;
       continue;
     }
-    if (!file_exists(meta)) continue;
-    if (!j->run) { /* a figure is cached only if every panel file is still there */
-      paper_values vs = {0};
-      afsim_error e;
-      int ok = paper_meta_read(meta, &vs, &e) == AFSIM_OK;
-      for (size_t k = 0; ok && k < vs.n; k++)
-        if (strncmp(vs.v[k].name, "panel:", 6) == 0) {
-          char p[AFSIM_PATH_LEN + 200];
-          snprintf(p, sizeof p, "%s/%s", o->outdir, vs.v[k].name + 6);
-          if (!file_exists(p)) ok = 0;
-        }
-      paper_values_free(&vs);
-      if (!ok) continue;
-    }
-    j->state = JOB_DONE;
-    j->cached = 1;
-    ncached++;
+    if (pid == 0) run_child(pick);
+    pick->pid = pid;
+    pick->state = JOB_RUNNING;
+    pick->t_start = now_s();
+    s->running++;
   }
+}
 
-  session.jobs = jobs;
-  session.njobs = njobs;
-  session.outdir = o->outdir;
-  session.quick = o->quick;
+/* Reap one finished child, if any: its state, wall time and CPU seconds (user + sys of the
+ * child and its threads, from wait4). Returns its pid, 0 if none finished. */
+static pid_t reap_one(sched *s) {
+  int status;
+  struct rusage ru;
+  pid_t pid = wait4(-1, &status, WNOHANG, &ru);
+  if (pid <= 0) return 0;
+  for (size_t i = 0; i < s->njobs; i++) {
+    paper_job *j = &s->jobs[i];
+    if (j->state != JOB_RUNNING || j->pid != pid) continue;
+    j->wall = now_s() - j->t_start;
+    j->cpu = rusage_cpu(&ru);
+    s->running--;
+    s->done++;
+    s->last = j->name;
+    s->est_done += j->cost;
+    s->act_done += j->wall;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      j->state = JOB_DONE;
+      continue;
+    }
+    j->state = JOB_FAILED;
+    s->failed++;
+    char why[128];
+    if (WIFSIGNALED(status))
+      snprintf(why, sizeof why, "killed by signal %d", WTERMSIG(status));
+    else
+      snprintf(why, sizeof why, "exit status %d", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    read_err(j, why);
+  }
+  return pid;
+}
 
-  int maxjobs = o->jobs > 0 ? o->jobs : (int)sysconf(_SC_NPROCESSORS_ONLN);
-  if (maxjobs < 1) maxjobs = 1;
-  size_t done = ncached, failed = 0, running = 0;
-  double est_done = 0, act_done = 0, last_report = 0;
-  const char *last = "";
-  int interrupted = 0;
-  while (done < njobs) {
+static void report_progress(sched *s, const afsim_paper_opts *o, int finished) {
+  double t = now_s();
+  if (!o->progress || (!finished && t - s->last_report < 0.2)) return;
+  s->last_report = t;
+  double rest = 0;
+  for (size_t i = 0; i < s->njobs; i++)
+    if (s->jobs[i].state == JOB_WAITING || s->jobs[i].state == JOB_RUNNING) rest += s->jobs[i].cost;
+  double scale = s->est_done > 0 ? s->act_done / s->est_done : NAN;
+  afsim_paper_progress p = {.total = s->njobs, .done = s->done, .running = s->running, .failed = s->failed,
+                            .cached = s->ncached, .elapsed_s = t - s->t_begin,
+                            .eta_s = isfinite(scale) ? rest * scale / s->maxjobs : NAN, .last = s->last};
+  o->progress(o->ctx, &p);
+}
+
+static void stop_children(sched *s) {
+  for (size_t i = 0; i < s->njobs; i++)
+    if (s->jobs[i].state == JOB_RUNNING) kill(s->jobs[i].pid, SIGTERM);
+  for (size_t i = 0; i < s->njobs; i++)
+    if (s->jobs[i].state == JOB_RUNNING) waitpid(s->jobs[i].pid, NULL, 0);
+}
+
+/* Run every job not cached; 1 if stopped (the running children are terminated). */
+static int run_jobs(sched *s, const afsim_paper_opts *o) {
+  while (s->done < s->njobs) {
     if (o->stop && *o->stop) {
-      interrupted = 1;
-      break;
+      stop_children(s);
+      return 1;
     }
-    /* dependency failures and readiness of figures */
-    for (size_t i = nrunjobs; i < njobs; i++) {
-      paper_job *j = &jobs[i];
-      if (j->state != JOB_WAITING) continue;
-      char msg[AFSIM_MSG_LEN];
-      if (deps_state(jobs, njobs, j, msg, sizeof msg) < 0) {
-        j->state = JOB_FAILED;
-        snprintf(j->msg, sizeof j->msg, "%s", msg);
-        done++, failed++;
-      }
-    }
-    /* start jobs: ready figures first, then runs by decreasing cost */
-    while ((int)running < maxjobs) {
-      paper_job *pick = NULL;
-      for (size_t i = nrunjobs; i < njobs && !pick; i++)
-        if (jobs[i].state == JOB_WAITING && deps_state(jobs, njobs, &jobs[i], NULL, 0) == 1) pick = &jobs[i];
-      for (size_t i = 0; i < nrunjobs && !pick; i++) {
-        if (jobs[i].state != JOB_WAITING) continue;
-        for (size_t k = i; k < nrunjobs; k++)
-          if (jobs[k].state == JOB_WAITING && (!pick || jobs[k].cost > pick->cost)) pick = &jobs[k];
-      }
-      if (!pick) break;
-      pid_t pid = fork();
-      if (pid < 0) {
-        pick->state = JOB_FAILED;
-        snprintf(pick->msg, sizeof pick->msg, "fork: %s", strerror(errno));
-        done++, failed++;
-        continue;
-      }
-      if (pid == 0) run_child(pick);
-      pick->pid = pid;
-      pick->state = JOB_RUNNING;
-      pick->t_start = now_s();
-      running++;
-    }
-    /* reap */
-    int status;
-    pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      for (size_t i = 0; i < njobs; i++) {
-        paper_job *j = &jobs[i];
-        if (j->state != JOB_RUNNING || j->pid != pid) continue;
-        j->wall = now_s() - j->t_start;
-        running--;
-        done++;
-        last = j->name;
-        est_done += j->cost;
-        act_done += j->wall;
-        if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-          j->state = JOB_DONE;
-        } else {
-          j->state = JOB_FAILED;
-          failed++;
-          char why[128];
-          if (WIFSIGNALED(status))
-            snprintf(why, sizeof why, "killed by signal %d", WTERMSIG(status));
-          else
-            snprintf(why, sizeof why, "exit status %d", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
-          read_err(j, why);
-        }
-      }
-    } else {
+    fail_blocked_figures(s);
+    start_jobs(s);
+    pid_t pid = reap_one(s);
+    if (!pid) {
       struct timespec ts = {0, 50 * 1000 * 1000};
       nanosleep(&ts, NULL);
     }
-    double t = now_s();
-    if (o->progress && (pid > 0 || t - last_report >= 0.2)) {
-      last_report = t;
-      double rest = 0;
-      for (size_t i = 0; i < njobs; i++)
-        if (jobs[i].state == JOB_WAITING || jobs[i].state == JOB_RUNNING) rest += jobs[i].cost;
-      double scale = est_done > 0 ? act_done / est_done : NAN;
-      afsim_paper_progress p = {.total = njobs, .done = done, .running = running, .failed = failed,
-                                .cached = ncached, .elapsed_s = t - t_begin,
-                                .eta_s = isfinite(scale) ? rest * scale / maxjobs : NAN, .last = last};
-      o->progress(o->ctx, &p);
-    }
+    report_progress(s, o, pid > 0);
   }
-  if (interrupted) {
-    for (size_t i = 0; i < njobs; i++)
-      if (jobs[i].state == JOB_RUNNING) kill(jobs[i].pid, SIGTERM);
-    for (size_t i = 0; i < njobs; i++)
-      if (jobs[i].state == JOB_RUNNING) waitpid(jobs[i].pid, NULL, 0);
-    for (size_t i = 0; i < njobs; i++) paper_values_free(&jobs[i].meta);
-    free(jobs);
-    memset(&session, 0, sizeof session);
+  return 0;
+}
+
+/* ---- collecting the figures' results ---- */
+
+typedef struct collected {
+  paper_fig_out *outs;
+  const char **fig_status;
+  char (*fig_msg)[AFSIM_MSG_LEN + 64];
+  double *fig_wall, *fig_run_wall, *fig_run_cpu;
+  paper_values values;
+} collected;
+
+static int collected_alloc(collected *c) {
+  memset(c, 0, sizeof *c);
+  c->outs = calloc(paper_nfigures, sizeof *c->outs);
+  c->fig_status = calloc(paper_nfigures, sizeof *c->fig_status);
+  c->fig_msg = calloc(paper_nfigures, sizeof *c->fig_msg);
+  c->fig_wall = calloc(paper_nfigures, sizeof *c->fig_wall);
+  c->fig_run_wall = calloc(paper_nfigures, sizeof *c->fig_run_wall);
+  c->fig_run_cpu = calloc(paper_nfigures, sizeof *c->fig_run_cpu);
+  return c->outs && c->fig_status && c->fig_msg && c->fig_wall && c->fig_run_wall && c->fig_run_cpu;
+}
+
+static void collected_free(collected *c) {
+  if (c->outs)
+    for (size_t f = 0; f < paper_nfigures; f++) paper_values_free(&c->outs[f].values);
+  free(c->outs);
+  free(c->fig_status);
+  free(c->fig_msg);
+  free(c->fig_wall);
+  free(c->fig_run_wall);
+  free(c->fig_run_cpu);
+  paper_values_free(&c->values);
+}
+
+/* Wall and CPU seconds of figure f's runs (from their meta files: also for cached runs). */
+static void figure_run_times(const job_list *l, size_t f, collected *c) {
+  const paper_figure_def *fd = &paper_figures[f];
+  for (size_t k = 0; fd->runs[k]; k++)
+    for (size_t i = 0; i < l->nrun; i++)
+      if (strcmp(l->jobs[i].run->id, fd->runs[k]) == 0) {
+        const paper_values *m = paper_run_meta(l->jobs[i].run->id, l->jobs[i].index);
+        double w = m ? paper_val(m, "wall_s") : NAN, cpu = m ? paper_val(m, "cpu_s") : NAN;
+        if (isfinite(w)) c->fig_run_wall[f] += w;
+        if (isfinite(cpu)) c->fig_run_cpu[f] += cpu;
+      }
+}
+
+/* Figure f's panels, notes and values (prefixed fN.), or its failure. */
+static void collect_figure(const job_list *l, size_t f, const afsim_paper_opts *o, collected *c) {
+  const paper_job *fj = &l->jobs[l->fig_job[f]];
+  paper_fig_out *out = &c->outs[f];
+  out->number = paper_figures[f].info.number;
+  out->quick = o->quick;
+  out->outdir = o->outdir;
+  figure_run_times(l, f, c);
+  if (fj->state == JOB_DONE) {
+    char meta[AFSIM_PATH_LEN + 16];
+    snprintf(meta, sizeof meta, "%s.meta", fj->base);
+    paper_values vs = {0};
+    afsim_error e;
+    if (paper_meta_read(meta, &vs, &e) == AFSIM_OK) {
+      fig_out_read(out, &vs);
+      c->fig_status[f] = NULL;
+    } else {
+      snprintf(c->fig_msg[f], sizeof c->fig_msg[f], "%s", e.msg);
+      c->fig_status[f] = c->fig_msg[f];
+    }
+    paper_values_free(&vs);
+    c->fig_wall[f] = paper_val(&out->values, "draw_wall_s");
+    for (size_t k = 0; k < out->values.n; k++) {
+      char name[PAPER_NAME_LEN];
+      snprintf(name, sizeof name, "f%d.%.56s", out->number, out->values.v[k].name);
+      paper_values_put(&c->values, name, out->values.v[k].x, out->values.v[k].text);
+    }
+  } else {
+    snprintf(c->fig_msg[f], sizeof c->fig_msg[f], "%s", fj->msg[0] ? fj->msg : "not drawn");
+    c->fig_status[f] = c->fig_msg[f];
+  }
+  if (c->fig_status[f]) {
+    char name[PAPER_NAME_LEN];
+    snprintf(name, sizeof name, "f%d.failed", out->number);
+    paper_values_put(&c->values, name, 1, c->fig_status[f]);
+  }
+}
+
+/* CPU seconds a job needed (this call's wait4, else what its meta file recorded). */
+static double job_cpu(const paper_job *j) {
+  if (!j->cached && j->cpu > 0) return j->cpu;
+  const paper_values *m = j->run ? paper_run_meta(j->run->id, j->index) : NULL;
+  if (j->run) return m ? paper_val(m, "cpu_s") : NAN;
+  char meta[AFSIM_PATH_LEN + 16];
+  snprintf(meta, sizeof meta, "%s.meta", j->base);
+  paper_values vs = {0};
+  afsim_error e;
+  double x = paper_meta_read(meta, &vs, &e) == AFSIM_OK ? paper_val(&vs, "draw_cpu_s") : NAN;
+  paper_values_free(&vs);
+  return x;
+}
+
+/* The wall time of the whole report on `slots` quiet cores: the scheduler's own order
+ * (a ready figure first, else the longest expected run) replayed with each job's CPU
+ * seconds as its duration. */
+static double quiet_estimate(const job_list *l, const double *cpu, int slots) {
+  size_t n = l->n;
+  double *finish = malloc(n * sizeof *finish), *slot = calloc((size_t)slots, sizeof *slot);
+  sched s = {.jobs = malloc(n * sizeof *s.jobs), .njobs = n, .nrun = l->nrun};
+  if (!finish || !slot || !s.jobs) {
+    free(finish), free(slot), free(s.jobs);
+    return NAN;
+  }
+  memcpy(s.jobs, l->jobs, n * sizeof *s.jobs);
+  for (size_t i = 0; i < n; i++) s.jobs[i].state = JOB_WAITING, finish[i] = INFINITY;
+  double t = 0, end = 0;
+  for (size_t started = 0; started < n;) {
+    /* jobs finished by t are done; a free slot takes the next job the scheduler would pick */
+    for (size_t i = 0; i < n; i++)
+      if (s.jobs[i].state == JOB_RUNNING && finish[i] <= t) s.jobs[i].state = JOB_DONE;
+    int k = 0;
+    for (int q = 1; q < slots; q++)
+      if (slot[q] < slot[k]) k = q;
+    paper_job *p = slot[k] <= t ? pick_job(&s) : NULL;
+    if (p) {
+      size_t i = (size_t)(p - s.jobs);
+      p->state = JOB_RUNNING;
+      finish[i] = t + (isfinite(cpu[i]) ? cpu[i] : 0);
+      slot[k] = finish[i];
+      end = fmax(end, finish[i]);
+      started++;
+      continue;
+    }
+    /* nothing to start now: advance to the next finish */
+    double next = INFINITY;
+    for (size_t i = 0; i < n; i++)
+      if (s.jobs[i].state == JOB_RUNNING && finish[i] > t) next = fmin(next, finish[i]);
+    if (!isfinite(next)) break;
+    t = next;
+  }
+  free(s.jobs), free(finish), free(slot);
+  return end;
+}
+
+static void sum_times(const job_list *l, int slots, afsim_paper_summary *sum) {
+  double *cpu = malloc(l->n * sizeof *cpu);
+  if (!cpu) return;
+  for (size_t i = 0; i < l->n; i++) {
+    cpu[i] = job_cpu(&l->jobs[i]);
+    if (!l->jobs[i].cached && isfinite(l->jobs[i].cpu)) sum->cpu_s += l->jobs[i].cpu;
+    if (isfinite(cpu[i])) sum->cpu_all_s += cpu[i];
+    if (isfinite(cpu[i]) && cpu[i] > sum->cpu_longest_s) sum->cpu_longest_s = cpu[i];
+  }
+  sum->quiet_slots = slots;
+  sum->quiet_estimate_s = quiet_estimate(l, cpu, slots);
+  free(cpu);
+}
+
+static void job_list_free(job_list *l) {
+  for (size_t i = 0; i < l->n; i++) paper_values_free(&l->jobs[i].meta);
+  free(l->jobs);
+  memset(&session, 0, sizeof session);
+}
+
+/* The jobs of the selected figures, before anything is written (bad tables are input errors). */
+static afsim_status build_jobs(const afsim_paper_opts *o, const int *selected, const char *cache, job_list *l,
+                               afsim_error *err) {
+  memset(l, 0, sizeof *l);
+  afsim_status st = add_run_jobs(l, cache, o->quick, selected, err);
+  if (st == AFSIM_OK) st = add_figure_jobs(l, cache, o->quick, selected, err);
+  if (st != AFSIM_OK) {
+    free(l->jobs);
+    l->jobs = NULL;
+  }
+  return st;
+}
+
+/* Collect every selected figure and write the report. */
+static afsim_status write_results(const job_list *l, const afsim_paper_opts *o, const int *selected,
+                                  afsim_paper_summary *sum, afsim_error *err) {
+  collected c;
+  afsim_status st;
+  if (!collected_alloc(&c)) {
+    st = afsim_error_set(err, AFSIM_ERR_NOMEM, "paper: out of memory");
+  } else {
+    for (size_t f = 0; f < paper_nfigures; f++) {
+      if (!selected[f]) continue;
+      sum->figures++;
+      collect_figure(l, f, o, &c);
+      if (c.fig_status[f]) sum->figures_failed++;
+    }
+    for (size_t i = 0; i < l->nrun; i++) {
+      sum->runs++;
+      if (l->jobs[i].cached) sum->runs_cached++;
+      if (l->jobs[i].state == JOB_FAILED) sum->runs_failed++;
+    }
+    paper_report_data d = {.outdir = o->outdir, .quick = o->quick, .nfig = paper_nfigures, .selected = selected,
+                           .outs = c.outs, .fig_status = c.fig_status, .fig_wall = c.fig_wall,
+                           .fig_run_wall = c.fig_run_wall, .fig_run_cpu = c.fig_run_cpu, .values = &c.values};
+    st = paper_report_write(&d, sum, err);
+  }
+  collected_free(&c);
+  return st;
+}
+
+afsim_status afsim_paper_generate(const afsim_paper_opts *o, afsim_paper_summary *sum, afsim_error *err) {
+  memset(sum, 0, sizeof *sum);
+  double t_begin = now_s();
+  if (!o->outdir || !*o->outdir) return afsim_error_set(err, AFSIM_ERR_INPUT, "paper: no output directory");
+  int selected[64];
+  afsim_status st = parse_only(o->only, selected, err);
+  if (st != AFSIM_OK) return st;
+  char cache[AFSIM_PATH_LEN + 16];
+  snprintf(cache, sizeof cache, "%s/cache", o->outdir);
+  job_list l;
+  if ((st = build_jobs(o, selected, cache, &l, err)) != AFSIM_OK) return st;
+  if (!make_dir(o->outdir) || !make_dir(cache)) {
+    free(l.jobs);
+    return afsim_error_set(err, AFSIM_ERR_IO, "%s: cannot create (%s)", cache, strerror(errno));
+  }
+  sched s = {.jobs = l.jobs, .njobs = l.n, .nrun = l.nrun, .t_begin = t_begin, .last = ""};
+  for (size_t i = 0; i < l.n; i++)
+    if (job_cached(&l.jobs[i], o->outdir, o->force)) l.jobs[i].state = JOB_DONE, l.jobs[i].cached = 1, s.ncached++;
+  s.done = s.ncached;
+  session.jobs = l.jobs;
+  session.njobs = l.n;
+  session.outdir = o->outdir;
+  session.quick = o->quick;
+  s.maxjobs = o->jobs > 0 ? o->jobs : (int)sysconf(_SC_NPROCESSORS_ONLN);
+  if (s.maxjobs < 1) s.maxjobs = 1;
+  if (run_jobs(&s, o)) {
+    job_list_free(&l);
     return afsim_error_set(err, AFSIM_INTERRUPTED, "paper: interrupted (finished runs are cached)");
   }
-
-  /* collect: figure outputs, per-figure status and times, the values for the claims */
-  paper_fig_out *outs = calloc(paper_nfigures, sizeof *outs);
-  const char **fig_status = calloc(paper_nfigures, sizeof *fig_status);
-  char (*fig_msg)[AFSIM_MSG_LEN + 64] = calloc(paper_nfigures, sizeof *fig_msg);
-  double *fig_wall = calloc(paper_nfigures, sizeof *fig_wall);
-  double *fig_run_wall = calloc(paper_nfigures, sizeof *fig_run_wall);
-  double *fig_run_cpu = calloc(paper_nfigures, sizeof *fig_run_cpu);
-  paper_values values = {0};
-  if (!outs || !fig_status || !fig_msg || !fig_wall || !fig_run_wall || !fig_run_cpu) {
-    st = afsim_error_set(err, AFSIM_ERR_NOMEM, "paper: out of memory");
-    goto out;
-  }
-  for (size_t f = 0; f < paper_nfigures; f++) {
-    if (!selected[f]) continue;
-    paper_job *fj = &jobs[fig_job[f]];
-    outs[f].number = paper_figures[f].info.number;
-    outs[f].quick = o->quick;
-    outs[f].outdir = o->outdir;
-    sum->figures++;
-    /* run times of the figure's runs (from their meta files: also for cached runs) */
-    const paper_figure_def *fd = &paper_figures[f];
-    for (size_t k = 0; fd->runs[k]; k++)
-      for (size_t i = 0; i < nrunjobs; i++)
-        if (strcmp(jobs[i].run->id, fd->runs[k]) == 0) {
-          const paper_values *m = paper_run_meta(jobs[i].run->id, jobs[i].index);
-          double w = m ? paper_val(m, "wall_s") : NAN, c = m ? paper_val(m, "cpu_s") : NAN;
-          if (isfinite(w)) fig_run_wall[f] += w;
-          if (isfinite(c)) fig_run_cpu[f] += c;
-        }
-    if (fj->state == JOB_DONE) {
-      char meta[AFSIM_PATH_LEN + 16];
-      snprintf(meta, sizeof meta, "%s.meta", fj->base);
-      paper_values vs = {0};
-      afsim_error e;
-      if (paper_meta_read(meta, &vs, &e) == AFSIM_OK) {
-        fig_out_read(&outs[f], &vs);
-        fig_status[f] = NULL;
-      } else {
-        snprintf(fig_msg[f], sizeof fig_msg[f], "%s", e.msg);
-        fig_status[f] = fig_msg[f];
-      }
-      paper_values_free(&vs);
-      fig_wall[f] = paper_val(&outs[f].values, "draw_wall_s");
-      for (size_t k = 0; k < outs[f].values.n; k++) {
-        char name[PAPER_NAME_LEN];
-        snprintf(name, sizeof name, "f%d.%.56s", outs[f].number, outs[f].values.v[k].name);
-        paper_values_put(&values, name, outs[f].values.v[k].x, outs[f].values.v[k].text);
-      }
-    } else {
-      snprintf(fig_msg[f], sizeof fig_msg[f], "%s", fj->msg[0] ? fj->msg : "not drawn");
-      fig_status[f] = fig_msg[f];
-    }
-    if (fig_status[f]) {
-      sum->figures_failed++;
-      char name[PAPER_NAME_LEN];
-      snprintf(name, sizeof name, "f%d.failed", outs[f].number);
-      paper_values_put(&values, name, 1, fig_status[f]);
-    }
-  }
-  for (size_t i = 0; i < nrunjobs; i++) {
-    sum->runs++;
-    if (jobs[i].cached) sum->runs_cached++;
-    if (jobs[i].state == JOB_FAILED) sum->runs_failed++;
-  }
-  st = paper_report_write(o->outdir, o->quick, paper_nfigures, selected, outs, fig_status, fig_wall, fig_run_wall,
-                          fig_run_cpu, &values, sum, err);
+  sum_times(&l, s.maxjobs, sum);
+  sum->wall_s = now_s() - t_begin; /* for the report; the final value below */
+  st = write_results(&l, o, selected, sum, err);
   sum->wall_s = now_s() - t_begin;
   if (st == AFSIM_OK && sum->figures_failed > 0)
     st = afsim_error_set(err, AFSIM_ERR_RUN, "paper: %zu of %zu figures failed (see %s)", sum->figures_failed,
                          sum->figures, sum->index_html);
-out:
-  if (outs)
-    for (size_t f = 0; f < paper_nfigures; f++) paper_values_free(&outs[f].values);
-  free(outs);
-  free(fig_status);
-  free(fig_msg);
-  free(fig_wall);
-  free(fig_run_wall);
-  free(fig_run_cpu);
-  paper_values_free(&values);
-  for (size_t i = 0; i < njobs; i++) paper_values_free(&jobs[i].meta);
-  free(jobs);
-  memset(&session, 0, sizeof session);
+  job_list_free(&l);
   return st;
 }
 
