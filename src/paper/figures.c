@@ -1252,121 +1252,126 @@ static afsim_status fig_merge28(paper_fig_out *o, afsim_error *err) {
 
 /* ---- the table ---- */
 
+/* The paper's captions, in its words (figure environments in the order of its source). */
+static const char caption_pe_r[] =
+    "(a) Phase diagram of the different dynamical patterns that emerge, in the parameter space of the Peclet number "
+    "Pe and the scaled nonlinear growth parameter R, obtained from Linear Stability Analysis. Here alpha = 0.1 and "
+    "beta = 3. The brown colour represents the stable homogeneous steady state, pale blue represents oscillatory "
+    "instability, and yellow represents stationary instability. The black curve represents the linear boundary "
+    "between the stable homogeneous steady state and the regime of oscillatory instability, given by Eqn. 13. "
+    "Further, the best-fit linear boundary, Pe ~ 34 R, between the regime of oscillatory instability and stationary "
+    "instability is also demarcated in black. (Inset) Numerically obtained bifurcation diagram, with Pe varying from "
+    "11 to 14 (beta = 3, alpha = 0.1, R = 1), clearly showing the transition from homogeneous steady states to "
+    "oscillatory regime, through a supercritical Hopf bifurcation. (b-d) Kymographs for R = 1: (b) Pe = 18 (regular "
+    "pulsatory state), (c) Pe = 35 (chimera state) and (d) Pe = 48 (spatiotemporal chaos).";
+static const char caption_pe_beta[] =
+    "(a) Phase diagram in the parameter space of the Peclet number Pe and asymmetry parameter beta, from Linear "
+    "Stability Analysis, for alpha = 0.1 and R = 1. Brown: stable homogeneous steady state, pale blue: oscillatory "
+    "instability, yellow: stationary instability. Symbols denote the patterns of numerical simulations: circle "
+    "homogeneous steady states, square stationary Turing-like patterns, triangle pulsatory patterns, diamond chimera "
+    "states and star merging-emerging dynamics. (b-d) Kymographs: (b) beta = 0.5, Pe = 5 (stationary patterns); (c) "
+    "beta = 1.75, Pe = 14 (pulsatory pattern); (d) beta = 1.75, Pe = 17.";
+static const char caption_dispersion[] =
+    "Dispersion curves from Linear Stability Analysis, for varying Pe and beta, alpha = 0.1, R = 1. Top row: stable "
+    "to oscillatory instability as Pe increases from 9 to 15, beta = 1.2. Middle row: stable to stationary "
+    "instability as beta decreases from 1.1 to 0.7 at Pe = 6. Bottom row: oscillatory to stationary instability as "
+    "Pe increases from 13 to 20, beta = 1.2. Blue: real part of the leading eigenvalue, red: imaginary part, black "
+    "dotted: lambda = 0.";
+static const char caption_attractors[] =
+    "[(a),(e)] Kymographs of A; [(b),(f)] attractors in the A-I phase space at a typical location; [(c),(g)] "
+    "snapshot of the spatial profile; [(d),(h)] power spectrum of the time series of A at a site with spatial PSDs "
+    "in the insets. Upper row Pe = 13, beta = 1.5, lower row Pe = 48, beta = 3 (R = 1, alpha = 0.1). (b), (c): "
+    "regular limit cycle; (f), (g): chaotic attractor and irregular profile.";
+static const char caption_pe_increasing[] =
+    "Emergence of an illustrative sequence of space-time patterns, ranging from transient Chimera states to "
+    "irregular arrhythmic spatiotemporal patterns, R = 1, alpha = 0.1, beta = 3: (a) Pe = 27, (b) Pe = 35, (c) Pe = "
+    "39, (d) Pe = 48.";
+static const char caption_2regime[] =
+    "Long-lived two-regime transient chimera state. (a) Kymograph. (b) and (c) time evolution of A at locations "
+    "marked by different symbols in the kymograph. (d) mean value mu of A at different sites, markedly different in "
+    "the distinct spatial domains. beta = 1.2, alpha = 0.1, R = 1, Pe = 13.";
+static const char caption_3regime[] =
+    "Three-regime transient chimera state. The kymograph displays the pattern from time 0 to 100. The panels on the "
+    "sides display the time evolution of A at locations marked by different symbols in the kymograph. beta = 3, "
+    "alpha = 0.1, R = 1, Pe = 32. The asymptotic state of the system is pulsatory.";
+static const char caption_robust[] =
+    "Kymographs displaying robust multi-head chimera states, Pe = 21, beta = 2, R = 1, alpha = 0.1. Time ranges from "
+    "400 to 1100, across the four panels, from left to right.";
+static const char caption_incoherence[] =
+    "Dependence of the strength of incoherence S on the Peclet number. beta = 2, alpha = 0.1, R = 1 (blue circles) "
+    "and R = 0.25 (red diamonds). S is 0 for coherent and 1 for completely incoherent states, in (0, 1) for chimera "
+    "states. The emergence of chimera states after Pe ~ 15 is clearly evident for R = 1, while it does not occur for "
+    "R = 0.25.";
+static const char caption_merge[] =
+    "Merging-emerging spatiotemporal dynamics. (a) Kymograph, Pe = 20, R = 1, beta = 1.2, alpha = 0.1. (b) and (c) "
+    "spatial variation of A at t = 190 and t = 194: the emergence and annihilation of concentration peaks.";
+static const char caption_2d_pulsatory[] =
+    "Snapshots of the 2-dimensional domain at different instants: (top row) pulsatory patterns under perturbation at "
+    "one central site; (bottom row) two distinct pulsatory domains under perturbation at two random sites. Heat map "
+    "of A, Pe = 40, beta = 3, R = 1, alpha = 0.1, dt = 0.001, dx = 0.03, Lx = Ly = 5.";
+static const char caption_band[] =
+    "Snapshots of a 2-dimensional rectangular domain, Lx = 20, Ly = 5, at different instants, showing pulsatory "
+    "band-like patterns: synchronized vertical domains, splitting into multi-clusters along the horizontal axis.";
+static const char caption_2d_chimera[] =
+    "Chimera state in two-dimensional systems: the kymograph shows a horizontal section for Pe = 80, beta = 3, R = "
+    "1, alpha = 0.1, Lx = Ly = 5 (left) and Pe = 50, Lx = Ly = 15 (right), alongside time series at two "
+    "representative locations in the two distinct domains, marked by different symbols on the kymograph.";
+static const char caption_merge11[] =
+    "2-mode coupling results: upper row the time series of A_2, lower row the phase portraits in the space of A_2 - "
+    "I_2, for Pe = 20, 40, 50, 58, 68, with beta = 1.75, R = 1, alpha = 0.1, L = 50.";
+static const char caption_merge0[] =
+    "(a) Kymograph of pulsatory patterns of the perturbation A_p, Pe = 27, beta = 3, R = 1, alpha = 0.1, L = 50 and "
+    "(b) amplitude chimera of A_p, Pe = 33 (mode 2 coupling). (c) Kymograph of A for Pe = 11, beta = 2, L = 25 "
+    "(chimera states) and (d) multi-valued stationary states for Pe = 12, beta = 2, L = 40 (3 mode truncation).";
+static const char caption_merge1[] =
+    "(a-e) Reconstructed kymograph with the first 3 dominant SVD modes, three optimal basis functions and the "
+    "relative strength of each mode for Pe = 13, beta = 1.2, R = 1, alpha = 0.1. (f-j) the same for Pe = 15, beta = "
+    "3.";
+static const char caption_merge28[] =
+    "3D attractors of A_1, A_2, A_3 and I_1, I_2, I_3 corresponding to 3 mode coupling, for Pe = 11, beta = 2, R = "
+    "1, alpha = 0.1, L = 25.";
+
+#define RUNS(...) {__VA_ARGS__, NULL}
 const paper_figure_def paper_figures[] = {
-    {{1, "Pe_R", "Phase diagram in (Pe, R), the Hopf bifurcation, and kymographs at Pe = 18, 35, 48",
-      "(a) Phase diagram of the different dynamical patterns that emerge, in the parameter space of the Peclet number "
-      "Pe and the scaled nonlinear growth parameter R, obtained from Linear Stability Analysis. Here alpha = 0.1 and "
-      "beta = 3. The brown colour represents the stable homogeneous steady state, pale blue represents oscillatory "
-      "instability, and yellow represents stationary instability. The black curve represents the linear boundary "
-      "between the stable homogeneous steady state and the regime of oscillatory instability, given by Eqn. 13. "
-      "Further, the best-fit linear boundary, Pe ~ 34 R, between the regime of oscillatory instability and stationary "
-      "instability is also demarcated in black. (Inset) Numerically obtained bifurcation diagram, with Pe varying "
-      "from 11 to 14 (beta = 3, alpha = 0.1, R = 1), clearly showing the transition from homogeneous steady states "
-      "to oscillatory regime, through a supercritical Hopf bifurcation. (b-d) Kymographs for R = 1: (b) Pe = 18 "
-      "(regular pulsatory state), (c) Pe = 35 (chimera state) and (d) Pe = 48 (spatiotemporal chaos)."},
-     {"bif", "pe18", "pe35", "pe48", NULL},
+    {{1, "Pe_R", "Phase diagram in (Pe, R), the Hopf bifurcation, and kymographs at Pe = 18, 35, 48", caption_pe_r},
+     RUNS("bif", "pe18", "pe35", "pe48"),
      fig_pe_r},
-    {{2, "Pe_beta", "Phase diagrams in (Pe, beta) with simulated patterns, and kymographs",
-      "(a) Phase diagram in the parameter space of the Peclet number Pe and asymmetry parameter beta, from Linear "
-      "Stability Analysis, for alpha = 0.1 and R = 1. Brown: stable homogeneous steady state, pale blue: oscillatory "
-      "instability, yellow: stationary instability. Symbols denote the patterns of numerical simulations: circle "
-      "homogeneous steady states, square stationary Turing-like patterns, triangle pulsatory patterns, diamond "
-      "chimera states and star merging-emerging dynamics. (b-d) Kymographs: (b) beta = 0.5, Pe = 5 (stationary "
-      "patterns); (c) beta = 1.75, Pe = 14 (pulsatory pattern); (d) beta = 1.75, Pe = 17."},
-     {"symbols", "b05pe5", "b175pe14", "b175pe17", NULL},
+    {{2, "Pe_beta", "Phase diagrams in (Pe, beta) with simulated patterns, and kymographs", caption_pe_beta},
+     RUNS("symbols", "b05pe5", "b175pe14", "b175pe17"),
      fig_pe_beta},
-    {{3, "dispersion", "Dispersion curves",
-      "Dispersion curves from Linear Stability Analysis, for varying Pe and beta, alpha = 0.1, R = 1. Top row: stable "
-      "to oscillatory instability as Pe increases from 9 to 15, beta = 1.2. Middle row: stable to stationary "
-      "instability as beta decreases from 1.1 to 0.7 at Pe = 6. Bottom row: oscillatory to stationary instability "
-      "as Pe increases from 13 to 20, beta = 1.2. Blue: real part of the leading eigenvalue, red: imaginary part, "
-      "black dotted: lambda = 0."},
-     {NULL},
-     fig_dispersion},
-    {{4, "attractors", "Kymographs, attractors, profiles and spectra at Pe = 13 and Pe = 48",
-      "[(a),(e)] Kymographs of A; [(b),(f)] attractors in the A-I phase space at a typical location; [(c),(g)] "
-      "snapshot of the spatial profile; [(d),(h)] power spectrum of the time series of A at a site with spatial "
-      "PSDs in the insets. Upper row Pe = 13, beta = 1.5, lower row Pe = 48, beta = 3 (R = 1, alpha = 0.1). (b), "
-      "(c): regular limit cycle; (f), (g): chaotic attractor and irregular profile."},
-     {"b15pe13", "pe48", NULL},
+    {{3, "dispersion", "Dispersion curves", caption_dispersion}, {NULL}, fig_dispersion},
+    {{4, "attractors", "Kymographs, attractors, profiles and spectra at Pe = 13 and Pe = 48", caption_attractors},
+     RUNS("b15pe13", "pe48"),
      fig_attractors},
-    {{5, "pe_increasing", "From transient chimeras to irregular patterns as Pe increases",
-      "Emergence of an illustrative sequence of space-time patterns, ranging from transient Chimera states to "
-      "irregular arrhythmic spatiotemporal patterns, R = 1, alpha = 0.1, beta = 3: (a) Pe = 27, (b) Pe = 35, (c) "
-      "Pe = 39, (d) Pe = 48."},
-     {"pe27", "pe35", "pe39", "pe48", "pe35_n512", NULL},
+    {{5, "pe_increasing", "From transient chimeras to irregular patterns as Pe increases", caption_pe_increasing},
+     RUNS("pe27", "pe35", "pe39", "pe48", "pe35_n512"),
      fig_pe_increasing},
-    {{6, "2regime", "Long-lived two-regime transient chimera",
-      "Long-lived two-regime transient chimera state. (a) Kymograph. (b) and (c) time evolution of A at locations "
-      "marked by different symbols in the kymograph. (d) mean value mu of A at different sites, markedly different "
-      "in the distinct spatial domains. beta = 1.2, alpha = 0.1, R = 1, Pe = 13."},
-     {"b12pe13", NULL},
-     fig_2regime},
-    {{7, "3_regime_chimera", "Three-regime transient chimera",
-      "Three-regime transient chimera state. The kymograph displays the pattern from time 0 to 100. The panels on "
-      "the sides display the time evolution of A at locations marked by different symbols in the kymograph. beta = "
-      "3, alpha = 0.1, R = 1, Pe = 32. The asymptotic state of the system is pulsatory."},
-     {"pe32", NULL},
-     fig_3regime},
-    {{8, "robust_chimera", "Robust multi-head chimera, four time windows",
-      "Kymographs displaying robust multi-head chimera states, Pe = 21, beta = 2, R = 1, alpha = 0.1. Time ranges "
-      "from 400 to 1100, across the four panels, from left to right."},
-     {"b2pe21", NULL},
-     fig_robust},
-    {{9, "incoherence", "Strength of incoherence S against Pe",
-      "Dependence of the strength of incoherence S on the Peclet number. beta = 2, alpha = 0.1, R = 1 (blue "
-      "circles) and R = 0.25 (red diamonds). S is 0 for coherent and 1 for completely incoherent states, in (0, 1) "
-      "for chimera states. The emergence of chimera states after Pe ~ 15 is clearly evident for R = 1, while it "
-      "does not occur for R = 0.25."},
-     {"s_vs_pe", NULL},
-     fig_incoherence},
-    {{10, "merge", "Merging-emerging dynamics",
-      "Merging-emerging spatiotemporal dynamics. (a) Kymograph, Pe = 20, R = 1, beta = 1.2, alpha = 0.1. (b) and (c) "
-      "spatial variation of A at t = 190 and t = 194: the emergence and annihilation of concentration peaks."},
-     {"b12pe20", NULL},
-     fig_merge},
-    {{11, "2d_pulsatory", "2D pulsatory patterns on a square",
-      "Snapshots of the 2-dimensional domain at different instants: (top row) pulsatory patterns under perturbation "
-      "at one central site; (bottom row) two distinct pulsatory domains under perturbation at two random sites. Heat "
-      "map of A, Pe = 40, beta = 3, R = 1, alpha = 0.1, dt = 0.001, dx = 0.03, Lx = Ly = 5."},
-     {"c2d_central", "c2d_two", NULL},
+    {{6, "2regime", "Long-lived two-regime transient chimera", caption_2regime}, RUNS("b12pe13"), fig_2regime},
+    {{7, "3_regime_chimera", "Three-regime transient chimera", caption_3regime}, RUNS("pe32"), fig_3regime},
+    {{8, "robust_chimera", "Robust multi-head chimera, four time windows", caption_robust}, RUNS("b2pe21"), fig_robust},
+    {{9, "incoherence", "Strength of incoherence S against Pe", caption_incoherence}, RUNS("s_vs_pe"), fig_incoherence},
+    {{10, "merge", "Merging-emerging dynamics", caption_merge}, RUNS("b12pe20"), fig_merge},
+    {{11, "2d_pulsatory", "2D pulsatory patterns on a square", caption_2d_pulsatory},
+     RUNS("c2d_central", "c2d_two"),
      fig_2d_pulsatory},
-    {{12, "band", "2D pulsatory bands in a rectangle",
-      "Snapshots of a 2-dimensional rectangular domain, Lx = 20, Ly = 5, at different instants, showing pulsatory "
-      "band-like patterns: synchronized vertical domains, splitting into multi-clusters along the horizontal axis."},
-     {"c2d_band", NULL},
-     fig_band},
-    {{13, "2d_chimera_kymo", "2D chimeras: section kymographs with two time series",
-      "Chimera state in two-dimensional systems: the kymograph shows a horizontal section for Pe = 80, beta = 3, R = "
-      "1, alpha = 0.1, Lx = Ly = 5 (left) and Pe = 50, Lx = Ly = 15 (right), alongside time series at two "
-      "representative locations in the two distinct domains, marked by different symbols on the kymograph."},
-     {"c2d_pe80", "c2d_pe50", NULL},
+    {{12, "band", "2D pulsatory bands in a rectangle", caption_band}, RUNS("c2d_band"), fig_band},
+    {{13, "2d_chimera_kymo", "2D chimeras: section kymographs with two time series", caption_2d_chimera},
+     RUNS("c2d_pe80", "c2d_pe50"),
      fig_2d_chimera},
     {{14, "merge11", "Two-mode Galerkin model: time series and phase portraits (printed and corrected equations)",
-      "2-mode coupling results: upper row the time series of A_2, lower row the phase portraits in the space of "
-      "A_2 - I_2, for Pe = 20, 40, 50, 58, 68, with beta = 1.75, R = 1, alpha = 0.1, L = 50."},
-     {"g2_pe20_paper", "g2_pe40_paper", "g2_pe50_paper", "g2_pe58_paper", "g2_pe68_paper", "g2_pe20_proj",
-      "g2_pe40_proj", "g2_pe50_proj", "g2_pe58_proj", "g2_pe68_proj", NULL},
+      caption_merge11},
+     RUNS("g2_pe20_paper", "g2_pe40_paper", "g2_pe50_paper", "g2_pe58_paper", "g2_pe68_paper", "g2_pe20_proj",
+          "g2_pe40_proj", "g2_pe50_proj", "g2_pe58_proj", "g2_pe68_proj"),
      fig_merge11},
-    {{15, "merge0", "Galerkin kymographs: two-mode (printed and corrected) and three-mode models",
-      "(a) Kymograph of pulsatory patterns of the perturbation A_p, Pe = 27, beta = 3, R = 1, alpha = 0.1, L = 50 "
-      "and (b) amplitude chimera of A_p, Pe = 33 (mode 2 coupling). (c) Kymograph of A for Pe = 11, beta = 2, L = "
-      "25 (chimera states) and (d) multi-valued stationary states for Pe = 12, beta = 2, L = 40 (3 mode "
-      "truncation)."},
-     {"g15a_paper", "g15a_proj", "g15b_paper", "g15b_proj", "g3_pe11", "g3_pe12", NULL},
+    {{15, "merge0", "Galerkin kymographs: two-mode (printed and corrected) and three-mode models", caption_merge0},
+     RUNS("g15a_paper", "g15a_proj", "g15b_paper", "g15b_proj", "g3_pe11", "g3_pe12"),
      fig_merge0},
-    {{16, "merge1", "SVD: reconstructions, optimal basis functions and mode energies",
-      "(a-e) Reconstructed kymograph with the first 3 dominant SVD modes, three optimal basis functions and the "
-      "relative strength of each mode for Pe = 13, beta = 1.2, R = 1, alpha = 0.1. (f-j) the same for Pe = 15, beta "
-      "= 3."},
-     {"b12pe13", "b3pe15", "b12pe18", NULL},
+    {{16, "merge1", "SVD: reconstructions, optimal basis functions and mode energies", caption_merge1},
+     RUNS("b12pe13", "b3pe15", "b12pe18"),
      fig_merge1},
-    {{17, "merge28", "Three-mode Galerkin attractors",
-      "3D attractors of A_1, A_2, A_3 and I_1, I_2, I_3 corresponding to 3 mode coupling, for Pe = 11, beta = 2, R "
-      "= 1, alpha = 0.1, L = 25."},
-     {"g3_pe11", NULL},
-     fig_merge28},
+    {{17, "merge28", "Three-mode Galerkin attractors", caption_merge28}, RUNS("g3_pe11"), fig_merge28},
 };
+#undef RUNS
 const size_t paper_nfigures = sizeof paper_figures / sizeof paper_figures[0];
 
 /* unused helper kept for the full-T reference of a run */

@@ -91,8 +91,10 @@ static void judge_selected(const paper_report_data *d, paper_claim_result *res, 
   }
 }
 
-/* Open path.tmp for writing (renamed to path by close_renamed). */
-static FILE *open_tmp(const char *path, char *tmp, size_t len, afsim_error *err) {
+/* Open DIR/name.tmp for writing (renamed to path = DIR/name by close_renamed). */
+static FILE *open_tmp(const char *outdir, const char *name, char *path, size_t plen, char *tmp, size_t len,
+                      afsim_error *err) {
+  snprintf(path, plen, "%s/%s", outdir, name);
   snprintf(tmp, len, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!f) afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", tmp, strerror(errno));
@@ -106,9 +108,8 @@ static afsim_status close_renamed(FILE *f, const char *tmp, const char *path, af
 
 static afsim_status write_claims_json(const paper_report_data *d, const paper_claim_result *res, const int *use,
                                       afsim_paper_summary *sum, afsim_error *err) {
-  snprintf(sum->claims_json, sizeof sum->claims_json, "%s/claims.json", d->outdir);
   char tmp[AFSIM_PATH_LEN + 64];
-  FILE *f = open_tmp(sum->claims_json, tmp, sizeof tmp, err);
+  FILE *f = open_tmp(d->outdir, "claims.json", sum->claims_json, sizeof sum->claims_json, tmp, sizeof tmp, err);
   if (!f) return AFSIM_ERR_IO;
   static const char *const seps[3] = {", \"paper\": ", ", \"afsim\": ", ", \"criterion\": "};
   fputs("[\n", f);
@@ -330,9 +331,8 @@ static void html_figure(FILE *f, const paper_report_data *d, size_t i, const cha
 
 static afsim_status write_index(const paper_report_data *d, const paper_claim_result *res, const int *use,
                                 afsim_paper_summary *sum, afsim_error *err) {
-  snprintf(sum->index_html, sizeof sum->index_html, "%s/index.html", d->outdir);
   char tmp[AFSIM_PATH_LEN + 64];
-  FILE *f = open_tmp(sum->index_html, tmp, sizeof tmp, err);
+  FILE *f = open_tmp(d->outdir, "index.html", sum->index_html, sizeof sum->index_html, tmp, sizeof tmp, err);
   if (!f) return AFSIM_ERR_IO;
   const char *qb = d->quick ? " <span class=\"quick\">QUICK</span>" : "";
   html_head(f, d, sum, qb);

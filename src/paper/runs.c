@@ -81,27 +81,27 @@ const paper_run_def paper_runs[] = {
            "output.every=0.5 output.section_y=7.5",
      "domain.Nx=96 domain.Ny=96 time.T=4 output.every=0.05", NULL, NULL, "fig13_pe50.ini", 600},
     /* ---- Galerkin models (Appendix A): spec "modes variant mean" ---- */
-#define G2(name, pe, variant)                                                                                  \
-  {name, PAPER_GALERKIN, GAL "model.Pe=" #pe " model.beta=1.75 domain.L=50 domain.N=512 time.T=1000",       \
-   "time.T=100", "2 " variant " 0", NULL, "fig14.ini", 1}
-    G2("g2_pe20_paper", 20, "paper"), G2("g2_pe20_proj", 20, "projected"),
-    G2("g2_pe40_paper", 40, "paper"), G2("g2_pe40_proj", 40, "projected"),
-    G2("g2_pe50_paper", 50, "paper"), G2("g2_pe50_proj", 50, "projected"),
-    G2("g2_pe58_paper", 58, "paper"), G2("g2_pe58_proj", 58, "projected"),
-    G2("g2_pe68_paper", 68, "paper"), G2("g2_pe68_proj", 68, "projected"),
-#undef G2
-    {"g15a_paper", PAPER_GALERKIN, GAL "model.Pe=27 model.beta=3 domain.L=50 domain.N=256 time.T=1000", "time.T=100",
-     "2 paper 0", NULL, "fig15.ini", 1},
-    {"g15a_proj", PAPER_GALERKIN, GAL "model.Pe=27 model.beta=3 domain.L=50 domain.N=256 time.T=1000", "time.T=100",
-     "2 projected 0", NULL, "fig15.ini", 1},
-    {"g15b_paper", PAPER_GALERKIN, GAL "model.Pe=33 model.beta=3 domain.L=50 domain.N=256 time.T=1000", "time.T=100",
-     "2 paper 0", NULL, "fig15.ini", 1},
-    {"g15b_proj", PAPER_GALERKIN, GAL "model.Pe=33 model.beta=3 domain.L=50 domain.N=256 time.T=1000", "time.T=100",
-     "2 projected 0", NULL, "fig15.ini", 1},
-    {"g3_pe11", PAPER_GALERKIN, GAL "model.Pe=11 model.beta=2 domain.L=25 domain.N=256 time.T=1000", "time.T=100",
-     "3 projected 0", NULL, "fig15.ini", 1},
-    {"g3_pe12", PAPER_GALERKIN, GAL "model.Pe=12 model.beta=2 domain.L=40 domain.N=256 time.T=1000", "time.T=100",
-     "3 projected 0", NULL, "fig15.ini", 1},
+/* One Galerkin model: Pe, beta, L, N of the PDE it projects, spec "modes variant mean". */
+#define GRUN(name, pe, beta, L, N, spec, example)                                                               \
+  {name, PAPER_GALERKIN, GAL "model.Pe=" #pe " model.beta=" #beta " domain.L=" #L " domain.N=" #N " time.T=1000", \
+   "time.T=100", spec, NULL, example, 1}
+    GRUN("g2_pe20_paper", 20, 1.75, 50, 512, "2 paper 0", "fig14.ini"),
+    GRUN("g2_pe20_proj", 20, 1.75, 50, 512, "2 projected 0", "fig14.ini"),
+    GRUN("g2_pe40_paper", 40, 1.75, 50, 512, "2 paper 0", "fig14.ini"),
+    GRUN("g2_pe40_proj", 40, 1.75, 50, 512, "2 projected 0", "fig14.ini"),
+    GRUN("g2_pe50_paper", 50, 1.75, 50, 512, "2 paper 0", "fig14.ini"),
+    GRUN("g2_pe50_proj", 50, 1.75, 50, 512, "2 projected 0", "fig14.ini"),
+    GRUN("g2_pe58_paper", 58, 1.75, 50, 512, "2 paper 0", "fig14.ini"),
+    GRUN("g2_pe58_proj", 58, 1.75, 50, 512, "2 projected 0", "fig14.ini"),
+    GRUN("g2_pe68_paper", 68, 1.75, 50, 512, "2 paper 0", "fig14.ini"),
+    GRUN("g2_pe68_proj", 68, 1.75, 50, 512, "2 projected 0", "fig14.ini"),
+    GRUN("g15a_paper", 27, 3, 50, 256, "2 paper 0", "fig15.ini"),
+    GRUN("g15a_proj", 27, 3, 50, 256, "2 projected 0", "fig15.ini"),
+    GRUN("g15b_paper", 33, 3, 50, 256, "2 paper 0", "fig15.ini"),
+    GRUN("g15b_proj", 33, 3, 50, 256, "2 projected 0", "fig15.ini"),
+    GRUN("g3_pe11", 11, 2, 25, 256, "3 projected 0", "fig15.ini"),
+    GRUN("g3_pe12", 12, 2, 40, 256, "3 projected 0", "fig15.ini"),
+#undef GRUN
     /* ---- sweeps: spec = --vary specifications separated by ';' ---- */
     {"s_vs_pe", PAPER_SWEEP,
      "model.beta=2 model.alpha=0.1 domain.L=150 domain.N=512 time.T=1000 time.scheme=adaptive init.type=gauss "
