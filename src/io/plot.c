@@ -56,6 +56,7 @@ typedef struct panel {
   double lo[3], hi[3], alt, az;
   char *xlabel, *ylabel, *zlabel, *title;
   int has_bar;                 /* an image in this panel has its own colour bar */
+  int legend_outside;          /* set while rendering: the legend is right of the plot */
   op *first, *last;
 } panel;
 
@@ -648,9 +649,12 @@ static void draw_colorbar(double zmin, double zmax, afsim_colormap cmap, const c
 
 /* The corner of the panel where the legend covers the fewest points of the panel's lines and
  * symbols (its size estimated from the labels), for legends placed automatically. */
-typedef struct legend_geom { const panel *p; double vw, vh, ch; } legend_geom;
+/* outside: the legend goes to the right of the plot (every inside corner would hide data) */
+typedef struct legend_geom { const panel *p; double vw, vh, ch; int outside; } legend_geom;
 
-static PLINT legend_corner(const op *lg, const legend_geom *gm) {
+/* The inside corner of the viewport whose legend box hides the fewest data; *hidden: how many
+ * points it hides there. */
+static PLINT legend_corner(const op *lg, const legend_geom *gm, long *hidden) {
   static const PLINT corners[4] = {PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
                                    PL_POSITION_BOTTOM | PL_POSITION_RIGHT, PL_POSITION_BOTTOM | PL_POSITION_LEFT};
   size_t maxlen = 0;
@@ -678,7 +682,25 @@ static PLINT legend_corner(const op *lg, const legend_geom *gm) {
   int best = 0;
   for (int c = 1; c < 4; c++)
     if (count[c] < count[best]) best = c;
+  if (hidden) *hidden = count[best];
   return corners[best];
+}
+
+/* Width (mm) a legend placed automatically needs outside the plot, on the right: non-zero when
+ * every inside corner of the viewport vp would hide data (the plot is narrowed for it). */
+static double legend_outside_width(const panel *p, double ch, const double vp[4]) {
+  for (const op *o = p->first; o; o = o->next) {
+    if (o->kind != OP_LEGEND || o->legend_pos != AFSIM_LEGEND_AUTO) continue;
+    legend_geom gm = {p, vp[1] - vp[0], vp[3] - vp[2], ch, 0};
+    long hidden = 0;
+    legend_corner(o, &gm, &hidden);
+    if (hidden == 0) return 0;
+    size_t maxlen = 0;
+    for (size_t i = 0; i < o->n; i++)
+      if (o->labels[i] && strlen(o->labels[i]) > maxlen) maxlen = strlen(o->labels[i]);
+    return ((double)maxlen * 0.6 + 9) * ch;
+  }
+  return 0;
 }
 
 static void draw_legend(const op *o, const legend_geom *gm) {
@@ -705,7 +727,8 @@ static void draw_legend(const op *o, const legend_geom *gm) {
   plcol0(COL_FG);
   plstyl(0, NULL, NULL);
   PLINT pos = PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE;
-  if (o->legend_pos == AFSIM_LEGEND_AUTO) pos = legend_corner(o, gm) | PL_POSITION_INSIDE;
+  if (o->legend_pos == AFSIM_LEGEND_AUTO && gm->outside) pos = PL_POSITION_RIGHT | PL_POSITION_OUTSIDE;
+  else if (o->legend_pos == AFSIM_LEGEND_AUTO) pos = legend_corner(o, gm, NULL) | PL_POSITION_INSIDE;
   else if (o->legend_pos == AFSIM_LEGEND_TOP_LEFT) pos = PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE;
   else if (o->legend_pos == AFSIM_LEGEND_BOTTOM_RIGHT) pos = PL_POSITION_BOTTOM | PL_POSITION_RIGHT | PL_POSITION_INSIDE;
   else if (o->legend_pos == AFSIM_LEGEND_BOTTOM_LEFT) pos = PL_POSITION_BOTTOM | PL_POSITION_LEFT | PL_POSITION_INSIDE;
@@ -804,7 +827,7 @@ static int render_op(const op *o, const panel *p, const layout *g, const double 
       break;
     }
     case OP_LEGEND: {
-      legend_geom gm = {p, vp[1] - vp[0], vp[3] - vp[2], g->ch};
+      legend_geom gm = {p, vp[1] - vp[0], vp[3] - vp[2], g->ch, p->legend_outside};
       draw_legend(o, &gm);
       break;
     }
@@ -827,9 +850,14 @@ static double tick_interval(double range, double max_labels) {
   return (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * p;
 }
 
-static int render_panel(const panel *p, int col, int row, const layout *g, scratch *s) {
+static int render_panel(panel *p, int col, int row, const layout *g, scratch *s) {
   double vp[4];
   panel_viewport(g, p, col, row, vp);
+  if (!p->is3d) {
+    double lw = legend_outside_width(p, g->ch, vp);
+    p->legend_outside = lw > 0 && vp[1] - lw > vp[0] + 10 * g->ch;
+    if (p->legend_outside) vp[1] -= lw;
+  }
   plsvpa(vp[0], vp[1], vp[2], vp[3]);
   plcol0(COL_FG);
   if (p->is3d) {
@@ -912,7 +940,7 @@ static afsim_status render(afsim_figure *fig, afsim_error *err) {
   int ok = 1;
   for (int row = 0; row < fig->rows && ok; row++)
     for (int col = 0; col < fig->cols && ok; col++) {
-      const panel *p = &fig->panels[row * fig->cols + col];
+      panel *p = &fig->panels[row * fig->cols + col];
       if (p->used) ok = render_panel(p, col, row, &g, &s);
     }
   if (ok && fig->shared_bar) {

@@ -541,6 +541,47 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
 static afsim_status sweep_points(const char *id, int quick, afsim_sweep_plan **plan, double **table,
                                  afsim_sweep_points *pts, afsim_error *err);
 
+/* A sweep's results aggregated per point and drawn (S against the axes, the classes over the
+ * stability diagram) into DIR/cache/TAG*.png; plot_st: how the drawing went. */
+typedef struct sweep_fig {
+  afsim_sweep_plan *plan;
+  double *table;
+  afsim_sweep_points pts;
+  char prefix[AFSIM_PATH_LEN + 64];
+  afsim_status plot_st;
+} sweep_fig;
+
+/* The index of a sweep's axis by its key (-1: not an axis). */
+static int axis_of(const afsim_sweep_plan *plan, const char *key) {
+  for (size_t a = 0; a < plan->naxes; a++)
+    if (strcmp(plan->axes[a].name, key) == 0) return (int)a;
+  return -1;
+}
+
+static afsim_status sweep_fig_open(paper_fig_out *o, const char *id, const char *tag, sweep_fig *sf,
+                                   afsim_error *err) {
+  afsim_status st = sweep_points(id, o->quick, &sf->plan, &sf->table, &sf->pts, err);
+  if (st != AFSIM_OK) return st;
+  snprintf(sf->prefix, sizeof sf->prefix, "%s/cache/%s", o->outdir, tag);
+  const char *plot[1] = {"S"};
+  int written = 0;
+  sf->plot_st = afsim_sweep_plot(sf->plan, &sf->pts, sf->prefix, plot, 1, &written, err);
+  return AFSIM_OK;
+}
+
+/* Free the sweep; if it was drawn, its figure PREFIX<file> becomes the panel `name`. */
+static afsim_status sweep_fig_close(paper_fig_out *o, sweep_fig *sf, const char *file, const char *name,
+                                    const char *alt, afsim_error *err) {
+  afsim_sweep_points_free(&sf->pts);
+  free(sf->table);
+  afsim_sweep_plan_free(sf->plan);
+  if (sf->plot_st != AFSIM_OK) return sf->plot_st;
+  char src[AFSIM_PATH_LEN + 96];
+  snprintf(src, sizeof src, "%s%s", sf->prefix, file);
+  return copy_panel(o, src, name, alt, err);
+}
+
+
 /* (a) the stability diagrams in (Pe, beta) for R = 0.25, 1, 4: oscillatory points with
  * beta < 1, and whether all three classes occur with beta > 1. */
 static afsim_status pe_beta_phases(paper_fig_out *o, afsim_error *err) {
@@ -599,45 +640,30 @@ static void pe_beta_thresholds(paper_fig_out *o) {
 /* The simulated classes over the phase diagram (the sweep "symbols"): its figure, chimera
  * points (with beta <= 1) and failed runs. */
 static afsim_status pe_beta_symbols(paper_fig_out *o, afsim_error *err) {
-  afsim_sweep_plan *plan;
-  double *table;
-  afsim_sweep_points pts;
-  afsim_status st = sweep_points("symbols", o->quick, &plan, &table, &pts, err);
+  sweep_fig sf;
+  afsim_status st = sweep_fig_open(o, "symbols", "fig02_symbols_", &sf, err);
   if (st != AFSIM_OK) return st;
-  char prefix[AFSIM_PATH_LEN + 64];
-  snprintf(prefix, sizeof prefix, "%s/cache/fig02_symbols_", o->outdir);
-  int written = 0;
-  const char *plot[1] = {"S"};
-  st = afsim_sweep_plot(plan, &pts, prefix, plot, 1, &written, err);
   long chim_low = 0, chim = 0, failed = 0;
-  int cbeta = -1;
-  for (size_t a = 0; a < plan->naxes; a++)
-    if (strcmp(plan->axes[a].name, "model.beta") == 0) cbeta = (int)a;
-  for (size_t pnt = 0; pnt < pts.npoints; pnt++) {
+  int cbeta = axis_of(sf.plan, "model.beta");
+  for (size_t pnt = 0; pnt < sf.pts.npoints; pnt++) {
     size_t idx[AFSIM_SWEEP_MAX_AXES];
     long seed;
-    afsim_sweep_run_coords(plan, pnt * (size_t)plan->seeds, idx, &seed);
-    double beta = cbeta >= 0 ? plan->axes[cbeta].values[idx[cbeta]] : NAN;
-    if (pts.class_mode[pnt] == AFSIM_CLASS_CHIMERA) {
+    afsim_sweep_run_coords(sf.plan, pnt * (size_t)sf.plan->seeds, idx, &seed);
+    double beta = cbeta >= 0 ? sf.plan->axes[cbeta].values[idx[cbeta]] : NAN;
+    if (sf.pts.class_mode[pnt] == AFSIM_CLASS_CHIMERA) {
       chim++;
       if (beta <= 1) chim_low++;
     }
-    failed += pts.failed[pnt];
+    failed += sf.pts.failed[pnt];
   }
   put(o, "sim_chimera_points", (double)chim);
   put(o, "sim_chimera_points_beta_le1", (double)chim_low);
   put(o, "sim_failed_runs", (double)failed);
-  afsim_sweep_points_free(&pts);
-  free(table);
-  afsim_sweep_plan_free(plan);
-  if (st != AFSIM_OK) return st;
-  char src[AFSIM_PATH_LEN + 96];
-  snprintf(src, sizeof src, "%sclasses.png", prefix);
-  return copy_panel(o, src, "a_symbols",
-                    "(a) simulated patterns over the (Pe, beta) phase diagram, R = 1: circle homogeneous, square "
-                    "stationary, triangle pulsatory, diamond chimera, star merging-emerging, cross chaotic; grey "
-                    "dots failed runs",
-                    err);
+  return sweep_fig_close(o, &sf, "classes.png", "a_symbols",
+                         "(a) simulated patterns over the (Pe, beta) phase diagram, R = 1: circle homogeneous, square "
+                         "stationary, triangle pulsatory, diamond chimera, star merging-emerging, cross chaotic; grey "
+                         "dots failed runs",
+                         err);
 }
 
 static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
@@ -879,25 +905,16 @@ static afsim_status sweep_points(const char *id, int quick, afsim_sweep_plan **p
 /* ---- Fig. 9 (incoherence) ---- */
 
 static afsim_status fig_incoherence(paper_fig_out *o, afsim_error *err) {
-  afsim_sweep_plan *plan;
-  double *table;
-  afsim_sweep_points pts;
-  afsim_status st = sweep_points("s_vs_pe", o->quick, &plan, &table, &pts, err);
+  sweep_fig sf;
+  afsim_status st = sweep_fig_open(o, "s_vs_pe", "fig09_", &sf, err);
   if (st != AFSIM_OK) return st;
-  char prefix[AFSIM_PATH_LEN + 64];
-  snprintf(prefix, sizeof prefix, "%s/cache/fig09_", o->outdir);
-  const char *plot[1] = {"S"};
-  int written = 0;
-  st = afsim_sweep_plot(plan, &pts, prefix, plot, 1, &written, err);
+  const afsim_sweep_plan *plan = sf.plan;
+  const afsim_sweep_points pts = sf.pts;
   /* S per (R, Pe): the claims' numbers */
   int cs = -1;
   for (size_t k = 0; k < pts.nstats; k++)
     if (strcmp(plan->columns[pts.stat_col[k]], "S") == 0) cs = (int)k;
-  int ar = -1, ap = -1;
-  for (size_t a = 0; a < plan->naxes; a++) {
-    if (strcmp(plan->axes[a].name, "model.R") == 0) ar = (int)a;
-    if (strcmp(plan->axes[a].name, "model.Pe") == 0) ap = (int)a;
-  }
+  int ar = axis_of(plan, "model.R"), ap = axis_of(plan, "model.Pe");
   double s_r025_max = 0, s_r1_below11 = 0, s_r1_12_15 = 0, s_r1_above15_min = INFINITY, s_r1_above15_max = 0;
   long n_above = 0, n_chim_above = 0;
   for (size_t pnt = 0; pnt < pts.npoints && cs >= 0 && ar >= 0 && ap >= 0; pnt++) {
@@ -930,16 +947,10 @@ static afsim_status fig_incoherence(paper_fig_out *o, afsim_error *err) {
   long failed = 0;
   for (size_t pnt = 0; pnt < pts.npoints; pnt++) failed += pts.failed[pnt];
   put(o, "failed_runs", (double)failed);
-  afsim_sweep_points_free(&pts);
-  free(table);
-  afsim_sweep_plan_free(plan);
-  if (st != AFSIM_OK) return st;
-  char src[AFSIM_PATH_LEN + 96];
-  snprintf(src, sizeof src, "%sS.png", prefix);
-  return copy_panel(o, src, "S_vs_Pe",
-                    "Strength of incoherence S against Pe, beta = 2, alpha = 0.1, for R = 1 and R = 0.25 (mean over "
-                    "seeds, one standard deviation as bars)",
-                    err);
+  return sweep_fig_close(o, &sf, "S.png", "S_vs_Pe",
+                         "Strength of incoherence S against Pe, beta = 2, alpha = 0.1, for R = 1 and R = 0.25 (mean "
+                         "over seeds, one standard deviation as bars)",
+                         err);
 }
 
 /* ---- Fig. 10 (merge) ---- */
