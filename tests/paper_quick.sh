@@ -64,7 +64,17 @@ assert html.index('id="claims"') < html.index('id="fig1"')
 doc = open(os.path.join(sys.argv[2], "docs", "paper.md")).read()
 missing = [c["id"] for c in claims if "| `%s` |" % c["id"] not in doc]
 assert not missing, "claims not in docs/paper.md: %s" % missing
-print("claims", len(claims), "images", len(imgs))
+# CPU totals and the quiet-machine estimate: every job's CPU counted; the replayed schedule on
+# the --jobs cores lasts at least the longest job and at least the total over the cores, and at
+# most the total over the cores plus the longest chain (a run and its figure)
+m = re.search(r'id="cpu-total">Every job of this report \(runs and drawing, each counted once\): ([0-9.]+) CPU s, '
+              r'the longest ([0-9.]+) s; computed by this call: ([0-9.]+) CPU s in ([0-9.]+) s wall\. On (\d+) idle '
+              r'cores[^.]* takes ([0-9.]+) s', html)
+assert m, "no CPU totals in index.html"
+total, longest, call, wall, cores, est = (float(x) for x in m.groups())
+assert total > 10 and 0 < longest <= total and call > 0 and cores == 2, m.groups()
+assert max(longest, total / cores) - 1 <= est <= total / cores + 2 * longest + 1, m.groups()  # Graham
+print("claims", len(claims), "images", len(imgs), "CPU", total, "estimate on 2 cores", est)
 PYEOF
 check "[ $? -eq 0 ]" "(claims.json / index.html checks)"
 
