@@ -344,8 +344,10 @@ static afsim_status phase_panel(paper_fig_out *o, afsim_lsa_param xp, double x0,
 
 /* ---- Fig. 1 (Pe_R) ---- */
 
-static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
-  /* boundaries along R with their least-squares lines (exact, root-finding) */
+/* The exact boundaries along R (root-finding continuation) with their least-squares lines,
+ * Eq. 13 against them over R in [1, 4], and their values at R = 1, 2, 4. fo: the fit of the
+ * oscillatory-stationary boundary. */
+static afsim_status pe_r_boundaries(paper_fig_out *o, afsim_lsa_fit *fo, afsim_error *err) {
   afsim_lsa_problem pb;
   lsa_problem(&pb, 1, 3, 10);
   afsim_lsa_search s = {AFSIM_LSA_PE, 0, 400, 400, 1e-8};
@@ -353,10 +355,10 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
   double Rv[64];
   afsim_lsa_boundary b[64];
   for (size_t i = 0; i < nr; i++) Rv[i] = 4.0 * (double)i / (double)(nr - 1);
-  afsim_lsa_fit fs, fo;
-  afsim_status st = afsim_lsa_continue_boundary(&pb, &s, AFSIM_LSA_R, nr, Rv, b, &fs, &fo, err);
+  afsim_lsa_fit fs;
+  afsim_status st = afsim_lsa_continue_boundary(&pb, &s, AFSIM_LSA_R, nr, Rv, b, &fs, fo, err);
   if (st != AFSIM_OK) return st;
-  put(o, "fit_os_slope_origin", fo.slope_origin);
+  put(o, "fit_os_slope_origin", fo->slope_origin);
   {
     double R6[64];
     afsim_lsa_boundary b6[64];
@@ -365,10 +367,9 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
     for (size_t i = 0; i < n6; i++) R6[i] = 6.0 * (double)i / (double)(n6 - 1);
     if (afsim_lsa_continue_boundary(&pb, &s, AFSIM_LSA_R, n6, R6, b6, &fs6, &fo6, err) == AFSIM_OK)
       put(o, "fit_os_slope_origin_R0_6", fo6.slope_origin);
-    (void)fs6;
   }
-  put(o, "fit_os_slope", fo.slope);
-  put(o, "fit_os_intercept", fo.intercept);
+  put(o, "fit_os_slope", fo->slope);
+  put(o, "fit_os_intercept", fo->intercept);
   put(o, "fit_su_slope", fs.slope);
   put(o, "fit_su_intercept", fs.intercept);
   /* the exact threshold against Eq. 13 over R in [1, 4]; monotonic growth; oscillatory width */
@@ -396,7 +397,12 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
       snprintf(nm, sizeof nm, "class_R%g", Rv[i]);
       put(o, nm, b[i].first_unstable_class);
     }
-  /* R -> 0: the exact threshold (discrete modes and continuous k) against Eq. 13 at R = 0 and 8(1+alpha)/3 */
+  return AFSIM_OK;
+}
+
+/* R -> 0: the exact threshold (discrete modes and continuous k) against Eq. 13 at R = 0 and
+ * 8(1+alpha)/3; k_max at Pe = 11.7 from the closed form and from a dense scan of Tr(J(k)). */
+static void pe_r_limits(paper_fig_out *o) {
   afsim_lsa_problem p0;
   lsa_problem(&p0, 1e-6, 3, 10);
   afsim_lsa_class c0;
@@ -405,7 +411,6 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
   afsim_lsa_analytic_eval(&p0.model, 1, &an);
   put(o, "pe_c_R0_continuous", an.pe_trace);
   put(o, "eq13_R0", 16.0 / 3.0 * 1.1);
-  /* k_max at Pe = 11.7 from the closed form and from the dispersion relation (finest mode grid) */
   afsim_lsa_problem pk;
   lsa_problem(&pk, 1, 3, 11.7);
   afsim_lsa_analytic_eval(&pk.model, 1, &an);
@@ -418,28 +423,14 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
   }
   put(o, "kmax_pe11_7_numeric", kbest);
   put(o, "trace_f_sum_beta3", an.s);
-  /* panel (a) */
-  afsim_lsa_phase *ph = NULL;
-  st = phase_panel(o, AFSIM_LSA_R, 0, 4, o->quick ? 41 : 161, AFSIM_LSA_PE, 0, 160, o->quick ? 81 : 321, 1, 3,
-                   fo.slope_origin, "a_phase_diagram",
-                   "(a) phase diagram in (R, Pe), #ga = 0.1, #gb = 3: stable, oscillatory, stationary", &ph, err);
-  if (st != AFSIM_OK) return st;
-  afsim_lsa_phase_free(ph);
-  /* inset: bifurcation diagram from the per-value runs */
-  size_t nb = paper_run_jobs("bif");
-  afsim_bifurcation_result br;
-  memset(&br, 0, sizeof br);
-  br.points = calloc(nb, sizeof *br.points);
-  double *p = malloc(nb * sizeof *p), *amp = malloc(nb * sizeof *amp);
-  unsigned char *usable = malloc(nb);
-  if (!br.points || !p || !amp || !usable) {
-    free(br.points), free(p), free(amp), free(usable);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-  }
-  br.npoints = nb;
+}
+
+/* The bifurcation diagram's points from the per-value runs of "bif" (nb of them); p, amp and
+ * usable (amplitude of a run that oscillates steadily) per point. */
+static void bif_points(size_t nb, afsim_bifurcation_result *br, double *p, double *amp, unsigned char *usable) {
   for (size_t i = 0; i < nb; i++) {
     const paper_values *m = paper_run_meta("bif", i);
-    afsim_bifurcation_point *q = &br.points[i];
+    afsim_bifurcation_point *q = &br->points[i];
     if (!m) continue;
     q->value = paper_val(m, "value");
     q->amplitude = paper_val(m, "amplitude");
@@ -453,49 +444,84 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
       snprintf(nm, sizeof nm, "e%zu", k);
       q->extrema[k] = paper_val(m, nm);
     }
-    br.site_x = paper_val(m, "site_x");
-    br.transient = paper_val(m, "transient");
+    br->site_x = paper_val(m, "site_x");
+    br->transient = paper_val(m, "transient");
     p[i] = q->value;
     amp[i] = q->amplitude;
     usable[i] = (unsigned char)(!q->failed && q->decay >= 0.9 && q->decay <= 1.1);
   }
+}
+
+/* The Hopf onset (amplitude^2 fit) and the linear threshold; supercritical: amplitude^2 grows
+ * linearly from the onset, no oscillating run below it. */
+static void hopf_values(paper_fig_out *o, afsim_bifurcation_result *br, size_t nb, const double *p,
+                        const double *amp, const unsigned char *usable) {
   afsim_error fit_err;
-  br.onset = br.onset_slope = NAN;
-  afsim_hopf_onset_fit(p, amp, usable, nb, 1e-4, 4, &br.onset, &br.onset_slope, &br.onset_used, &fit_err);
+  br->onset = br->onset_slope = NAN;
+  afsim_hopf_onset_fit(p, amp, usable, nb, 1e-4, 4, &br->onset, &br->onset_slope, &br->onset_used, &fit_err);
   afsim_lsa_problem bp;
   afsim_config bc;
-  paper_run_config(paper_run_lookup("bif"), o->quick, &bc, err);
+  paper_run_config(paper_run_lookup("bif"), o->quick, &bc, &fit_err);
   afsim_lsa_problem_from_config(&bp, &bc);
   afsim_lsa_class lc;
-  br.linear_threshold = afsim_lsa_pe_onset(&bp, &lc, NULL, NULL);
-  snprintf(br.linear_class, sizeof br.linear_class, "%s", afsim_lsa_class_name(lc));
-  br.linear_k = br.linear_frequency = NAN;
-  put(o, "hopf_onset", br.onset);
-  put(o, "hopf_linear", br.linear_threshold);
+  br->linear_threshold = afsim_lsa_pe_onset(&bp, &lc, NULL, NULL);
+  snprintf(br->linear_class, sizeof br->linear_class, "%s", afsim_lsa_class_name(lc));
+  br->linear_k = br->linear_frequency = NAN;
+  put(o, "hopf_onset", br->onset);
+  put(o, "hopf_linear", br->linear_threshold);
   put_text(o, "hopf_linear_class", lc, afsim_lsa_class_name(lc));
-  put(o, "hopf_points", (double)br.onset_used);
-  /* supercritical: amplitude^2 grows linearly from the onset (fit over the first points above it) */
+  put(o, "hopf_points", (double)br->onset_used);
   double amax = 0;
   size_t nosc = 0, nbelow_osc = 0;
   for (size_t i = 0; i < nb; i++) {
     if (usable[i] && amp[i] > 1e-4) {
       nosc++;
-      if (p[i] < br.linear_threshold - 0.05) nbelow_osc++;
+      if (p[i] < br->linear_threshold - 0.05) nbelow_osc++;
     }
     amax = fmax(amax, amp[i]);
   }
   put(o, "hopf_oscillating_values", (double)nosc);
   put(o, "hopf_oscillating_below_linear", (double)nbelow_osc);
   put(o, "hopf_amp_max", amax);
-  st = afsim_bifurcation_plot(&br, "Pe",
-                              paper_panel_path(o, "inset_bifurcation",
-                                               "Inset: bifurcation diagram, local extrema A_m at the centre against "
-                                               "Pe from 11 to 14 (beta = 3, alpha = 0.1, R = 1), with the linear "
-                                               "threshold and the Hopf onset fit"),
-                              err);
+}
+
+/* Inset: the bifurcation diagram from the per-value runs. */
+static afsim_status pe_r_inset(paper_fig_out *o, afsim_error *err) {
+  size_t nb = paper_run_jobs("bif");
+  afsim_bifurcation_result br;
+  memset(&br, 0, sizeof br);
+  br.points = calloc(nb, sizeof *br.points);
+  double *p = malloc(nb * sizeof *p), *amp = malloc(nb * sizeof *amp);
+  unsigned char *usable = malloc(nb);
+  if (!br.points || !p || !amp || !usable) {
+    free(br.points), free(p), free(amp), free(usable);
+    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  }
+  br.npoints = nb;
+  bif_points(nb, &br, p, amp, usable);
+  hopf_values(o, &br, nb, p, amp, usable);
+  afsim_status st =
+      afsim_bifurcation_plot(&br, "Pe",
+                             paper_panel_path(o, "inset_bifurcation",
+                                              "Inset: bifurcation diagram, local extrema A_m at the centre against "
+                                              "Pe from 11 to 14 (beta = 3, alpha = 0.1, R = 1), with the linear "
+                                              "threshold and the Hopf onset fit"),
+                             err);
   for (size_t i = 0; i < nb; i++) free(br.points[i].extrema), free(br.points[i].extrema_t);
   free(br.points), free(p), free(amp), free(usable);
+  return st;
+}
+
+static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
+  afsim_lsa_fit fo;
+  afsim_status st = pe_r_boundaries(o, &fo, err);
   if (st != AFSIM_OK) return st;
+  pe_r_limits(o);
+  /* panel (a) */
+  st = phase_panel(o, AFSIM_LSA_R, 0, 4, o->quick ? 41 : 161, AFSIM_LSA_PE, 0, 160, o->quick ? 81 : 321, 1, 3,
+                   fo.slope_origin, "a_phase_diagram",
+                   "(a) phase diagram in (R, Pe), #ga = 0.1, #gb = 3: stable, oscillatory, stationary", NULL, err);
+  if (st != AFSIM_OK || (st = pe_r_inset(o, err)) != AFSIM_OK) return st;
   /* (b-d) kymographs */
   if ((st = kymo_class(o, "pe18", "b_pe18", "(b) Pe = 18: regular pulsatory state", NAN, NAN, "class_pe18", err)))
     return st;
@@ -515,7 +541,50 @@ static afsim_status fig_pe_r(paper_fig_out *o, afsim_error *err) {
 static afsim_status sweep_points(const char *id, int quick, afsim_sweep_plan **plan, double **table,
                                  afsim_sweep_points *pts, afsim_error *err);
 
-static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
+/* A sweep's results aggregated per point and drawn (S against the axes, the classes over the
+ * stability diagram) into DIR/cache/TAG*.png; plot_st: how the drawing went. */
+typedef struct sweep_fig {
+  afsim_sweep_plan *plan;
+  double *table;
+  afsim_sweep_points pts;
+  char prefix[AFSIM_PATH_LEN + 64];
+  afsim_status plot_st;
+} sweep_fig;
+
+/* The index of a sweep's axis by its key (-1: not an axis). */
+static int axis_of(const afsim_sweep_plan *plan, const char *key) {
+  for (size_t a = 0; a < plan->naxes; a++)
+    if (strcmp(plan->axes[a].name, key) == 0) return (int)a;
+  return -1;
+}
+
+static afsim_status sweep_fig_open(paper_fig_out *o, const char *id, const char *tag, sweep_fig *sf,
+                                   afsim_error *err) {
+  afsim_status st = sweep_points(id, o->quick, &sf->plan, &sf->table, &sf->pts, err);
+  if (st != AFSIM_OK) return st;
+  snprintf(sf->prefix, sizeof sf->prefix, "%s/cache/%s", o->outdir, tag);
+  const char *plot[1] = {"S"};
+  int written = 0;
+  sf->plot_st = afsim_sweep_plot(sf->plan, &sf->pts, sf->prefix, plot, 1, &written, err);
+  return AFSIM_OK;
+}
+
+/* Free the sweep; if it was drawn, its figure PREFIX<file> becomes the panel `name`. */
+static afsim_status sweep_fig_close(paper_fig_out *o, sweep_fig *sf, const char *file, const char *name,
+                                    const char *alt, afsim_error *err) {
+  afsim_sweep_points_free(&sf->pts);
+  free(sf->table);
+  afsim_sweep_plan_free(sf->plan);
+  if (sf->plot_st != AFSIM_OK) return sf->plot_st;
+  char src[AFSIM_PATH_LEN + 96];
+  snprintf(src, sizeof src, "%s%s", sf->prefix, file);
+  return copy_panel(o, src, name, alt, err);
+}
+
+
+/* (a) the stability diagrams in (Pe, beta) for R = 0.25, 1, 4: oscillatory points with
+ * beta < 1, and whether all three classes occur with beta > 1. */
+static afsim_status pe_beta_phases(paper_fig_out *o, afsim_error *err) {
   static const double Rs[3] = {0.25, 1, 4};
   static const char *const names[3] = {"a_phase_R0.25", "a_phase_R1", "a_phase_R4"};
   for (int r = 0; r < 3; r++) {
@@ -525,7 +594,6 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
     afsim_status st = phase_panel(o, AFSIM_LSA_PE, 0, 40, o->quick ? 81 : 321, AFSIM_LSA_BETA, 0, 3,
                                   o->quick ? 61 : 161, Rs[r], 3, NAN, names[r], title, &ph, err);
     if (st != AFSIM_OK) return st;
-    /* oscillatory points with beta < 1, and classes present with beta > 1 */
     long osc_low = 0, cls_hi[3] = {0, 0, 0};
     for (size_t j = 0; j < ph->ny; j++)
       for (size_t i = 0; i < ph->nx; i++) {
@@ -540,7 +608,12 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
     put(o, nm, cls_hi[0] > 0 && cls_hi[1] > 0 && cls_hi[2] > 0);
     afsim_lsa_phase_free(ph);
   }
-  /* the oscillatory threshold against beta for beta >= 1.3 (R = 1): exact onsets */
+  return AFSIM_OK;
+}
+
+/* The oscillatory threshold against beta >= 1.3 (R = 1, exact onsets) and f_A + f_I (the
+ * trace's only beta dependence) over beta in [0, 3]. */
+static void pe_beta_thresholds(paper_fig_out *o) {
   double lo = INFINITY, hi = -INFINITY;
   for (int i = 0; i <= 34; i++) {
     double beta = 1.3 + 1.7 * i / 34;
@@ -552,7 +625,6 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
   }
   put(o, "onset_beta1.3_3_min", lo);
   put(o, "onset_beta1.3_3_max", hi);
-  /* f_A + f_I at beta = 0.5, 2, 3 (the trace's only beta dependence) */
   double smin = INFINITY, smax = -INFINITY;
   for (double beta = 0; beta <= 3.001; beta += 0.25) {
     afsim_lsa_problem pb;
@@ -563,47 +635,42 @@ static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
   }
   put(o, "trace_s_min", smin);
   put(o, "trace_s_max", smax);
-  /* simulation symbols (sweep) */
-  afsim_sweep_plan *plan;
-  double *table;
-  afsim_sweep_points pts;
-  afsim_status st = sweep_points("symbols", o->quick, &plan, &table, &pts, err);
+}
+
+/* The simulated classes over the phase diagram (the sweep "symbols"): its figure, chimera
+ * points (with beta <= 1) and failed runs. */
+static afsim_status pe_beta_symbols(paper_fig_out *o, afsim_error *err) {
+  sweep_fig sf;
+  afsim_status st = sweep_fig_open(o, "symbols", "fig02_symbols_", &sf, err);
   if (st != AFSIM_OK) return st;
-  char prefix[AFSIM_PATH_LEN + 64];
-  snprintf(prefix, sizeof prefix, "%s/cache/fig02_symbols_", o->outdir);
-  int written = 0;
-  const char *plot[1] = {"S"};
-  st = afsim_sweep_plot(plan, &pts, prefix, plot, 1, &written, err);
   long chim_low = 0, chim = 0, failed = 0;
-  int cbeta = -1;
-  for (size_t a = 0; a < plan->naxes; a++)
-    if (strcmp(plan->axes[a].name, "model.beta") == 0) cbeta = (int)a;
-  for (size_t pnt = 0; pnt < pts.npoints; pnt++) {
+  int cbeta = axis_of(sf.plan, "model.beta");
+  for (size_t pnt = 0; pnt < sf.pts.npoints; pnt++) {
     size_t idx[AFSIM_SWEEP_MAX_AXES];
     long seed;
-    afsim_sweep_run_coords(plan, pnt * (size_t)plan->seeds, idx, &seed);
-    double beta = cbeta >= 0 ? plan->axes[cbeta].values[idx[cbeta]] : NAN;
-    if (pts.class_mode[pnt] == AFSIM_CLASS_CHIMERA) {
+    afsim_sweep_run_coords(sf.plan, pnt * (size_t)sf.plan->seeds, idx, &seed);
+    double beta = cbeta >= 0 ? sf.plan->axes[cbeta].values[idx[cbeta]] : NAN;
+    if (sf.pts.class_mode[pnt] == AFSIM_CLASS_CHIMERA) {
       chim++;
       if (beta <= 1) chim_low++;
     }
-    failed += pts.failed[pnt];
+    failed += sf.pts.failed[pnt];
   }
   put(o, "sim_chimera_points", (double)chim);
   put(o, "sim_chimera_points_beta_le1", (double)chim_low);
   put(o, "sim_failed_runs", (double)failed);
-  afsim_sweep_points_free(&pts);
-  free(table);
-  afsim_sweep_plan_free(plan);
+  return sweep_fig_close(o, &sf, "classes.png", "a_symbols",
+                         "(a) simulated patterns over the (Pe, beta) phase diagram, R = 1: circle homogeneous, square "
+                         "stationary, triangle pulsatory, diamond chimera, star merging-emerging, cross chaotic; grey "
+                         "dots failed runs",
+                         err);
+}
+
+static afsim_status fig_pe_beta(paper_fig_out *o, afsim_error *err) {
+  afsim_status st = pe_beta_phases(o, err);
   if (st != AFSIM_OK) return st;
-  char src[AFSIM_PATH_LEN + 96];
-  snprintf(src, sizeof src, "%sclasses.png", prefix);
-  if ((st = copy_panel(o, src, "a_symbols",
-                       "(a) simulated patterns over the (Pe, beta) phase diagram, R = 1: circle homogeneous, square "
-                       "stationary, triangle pulsatory, diamond chimera, star merging-emerging, cross chaotic; grey "
-                       "dots failed runs",
-                       err)) != AFSIM_OK)
-    return st;
+  pe_beta_thresholds(o);
+  if ((st = pe_beta_symbols(o, err)) != AFSIM_OK) return st;
   if ((st = kymo_class(o, "b05pe5", "b_beta0.5_pe5", "(b) #gb = 0.5, Pe = 5: stationary patterns", NAN, NAN,
                        "class_b05pe5", err)))
     return st;
@@ -809,28 +876,14 @@ static afsim_status fig_robust(paper_fig_out *o, afsim_error *err) {
 
 static afsim_status sweep_points(const char *id, int quick, afsim_sweep_plan **plan, double **table,
                                  afsim_sweep_points *pts, afsim_error *err) {
-  const paper_run_def *r = paper_run_lookup(id);
   size_t n = paper_run_jobs(id);
-  /* the plan again (as runs.c built it) */
-  afsim_config base;
-  afsim_config_defaults(&base);
-  char buf[1024];
-  snprintf(buf, sizeof buf, "%s %s", r->sets, quick && r->quick ? r->quick : "");
-  for (char *save = NULL, *tok = strtok_r(buf, " ", &save); tok; tok = strtok_r(NULL, " ", &save))
-    if (afsim_config_set(&base, tok, err) != AFSIM_OK) return AFSIM_ERR_INPUT;
-  char sp[512];
-  snprintf(sp, sizeof sp, "%s", quick && r->quick_spec ? r->quick_spec : r->spec);
-  const char *vary[AFSIM_SWEEP_MAX_AXES];
-  size_t nvary = 0;
-  for (char *save = NULL, *tok = strtok_r(sp, ";", &save); tok && nvary < AFSIM_SWEEP_MAX_AXES;
-       tok = strtok_r(NULL, ";", &save))
-    vary[nvary++] = tok;
-  afsim_sweep_spec spec = {.base = &base, .vary = vary, .nvary = nvary, .analyze = "incoherence,classify"};
-  afsim_status st = afsim_sweep_plan_create(plan, &spec, err);
+  /* the plan again (as the runs were executed) */
+  afsim_status st = paper_run_sweep_plan(paper_run_lookup(id), quick, plan, err);
   if (st != AFSIM_OK) return st;
   if ((*plan)->nruns != n) {
+    size_t planned = (*plan)->nruns;
     afsim_sweep_plan_free(*plan);
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "sweep %s: %zu runs, %zu cached", id, (*plan)->nruns, n);
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "sweep %s: %zu runs, %zu cached", id, planned, n);
   }
   *table = malloc(n * (*plan)->ncols * sizeof **table);
   if (!*table) {
@@ -852,25 +905,16 @@ static afsim_status sweep_points(const char *id, int quick, afsim_sweep_plan **p
 /* ---- Fig. 9 (incoherence) ---- */
 
 static afsim_status fig_incoherence(paper_fig_out *o, afsim_error *err) {
-  afsim_sweep_plan *plan;
-  double *table;
-  afsim_sweep_points pts;
-  afsim_status st = sweep_points("s_vs_pe", o->quick, &plan, &table, &pts, err);
+  sweep_fig sf;
+  afsim_status st = sweep_fig_open(o, "s_vs_pe", "fig09_", &sf, err);
   if (st != AFSIM_OK) return st;
-  char prefix[AFSIM_PATH_LEN + 64];
-  snprintf(prefix, sizeof prefix, "%s/cache/fig09_", o->outdir);
-  const char *plot[1] = {"S"};
-  int written = 0;
-  st = afsim_sweep_plot(plan, &pts, prefix, plot, 1, &written, err);
+  const afsim_sweep_plan *plan = sf.plan;
+  const afsim_sweep_points pts = sf.pts;
   /* S per (R, Pe): the claims' numbers */
   int cs = -1;
   for (size_t k = 0; k < pts.nstats; k++)
     if (strcmp(plan->columns[pts.stat_col[k]], "S") == 0) cs = (int)k;
-  int ar = -1, ap = -1;
-  for (size_t a = 0; a < plan->naxes; a++) {
-    if (strcmp(plan->axes[a].name, "model.R") == 0) ar = (int)a;
-    if (strcmp(plan->axes[a].name, "model.Pe") == 0) ap = (int)a;
-  }
+  int ar = axis_of(plan, "model.R"), ap = axis_of(plan, "model.Pe");
   double s_r025_max = 0, s_r1_below11 = 0, s_r1_12_15 = 0, s_r1_above15_min = INFINITY, s_r1_above15_max = 0;
   long n_above = 0, n_chim_above = 0;
   for (size_t pnt = 0; pnt < pts.npoints && cs >= 0 && ar >= 0 && ap >= 0; pnt++) {
@@ -903,16 +947,10 @@ static afsim_status fig_incoherence(paper_fig_out *o, afsim_error *err) {
   long failed = 0;
   for (size_t pnt = 0; pnt < pts.npoints; pnt++) failed += pts.failed[pnt];
   put(o, "failed_runs", (double)failed);
-  afsim_sweep_points_free(&pts);
-  free(table);
-  afsim_sweep_plan_free(plan);
-  if (st != AFSIM_OK) return st;
-  char src[AFSIM_PATH_LEN + 96];
-  snprintf(src, sizeof src, "%sS.png", prefix);
-  return copy_panel(o, src, "S_vs_Pe",
-                    "Strength of incoherence S against Pe, beta = 2, alpha = 0.1, for R = 1 and R = 0.25 (mean over "
-                    "seeds, one standard deviation as bars)",
-                    err);
+  return sweep_fig_close(o, &sf, "S.png", "S_vs_Pe",
+                         "Strength of incoherence S against Pe, beta = 2, alpha = 0.1, for R = 1 and R = 0.25 (mean "
+                         "over seeds, one standard deviation as bars)",
+                         err);
 }
 
 /* ---- Fig. 10 (merge) ---- */
@@ -1225,121 +1263,126 @@ static afsim_status fig_merge28(paper_fig_out *o, afsim_error *err) {
 
 /* ---- the table ---- */
 
+/* The paper's captions, in its words (figure environments in the order of its source). */
+static const char caption_pe_r[] =
+    "(a) Phase diagram of the different dynamical patterns that emerge, in the parameter space of the Peclet number "
+    "Pe and the scaled nonlinear growth parameter R, obtained from Linear Stability Analysis. Here alpha = 0.1 and "
+    "beta = 3. The brown colour represents the stable homogeneous steady state, pale blue represents oscillatory "
+    "instability, and yellow represents stationary instability. The black curve represents the linear boundary "
+    "between the stable homogeneous steady state and the regime of oscillatory instability, given by Eqn. 13. "
+    "Further, the best-fit linear boundary, Pe ~ 34 R, between the regime of oscillatory instability and stationary "
+    "instability is also demarcated in black. (Inset) Numerically obtained bifurcation diagram, with Pe varying from "
+    "11 to 14 (beta = 3, alpha = 0.1, R = 1), clearly showing the transition from homogeneous steady states to "
+    "oscillatory regime, through a supercritical Hopf bifurcation. (b-d) Kymographs for R = 1: (b) Pe = 18 (regular "
+    "pulsatory state), (c) Pe = 35 (chimera state) and (d) Pe = 48 (spatiotemporal chaos).";
+static const char caption_pe_beta[] =
+    "(a) Phase diagram in the parameter space of the Peclet number Pe and asymmetry parameter beta, from Linear "
+    "Stability Analysis, for alpha = 0.1 and R = 1. Brown: stable homogeneous steady state, pale blue: oscillatory "
+    "instability, yellow: stationary instability. Symbols denote the patterns of numerical simulations: circle "
+    "homogeneous steady states, square stationary Turing-like patterns, triangle pulsatory patterns, diamond chimera "
+    "states and star merging-emerging dynamics. (b-d) Kymographs: (b) beta = 0.5, Pe = 5 (stationary patterns); (c) "
+    "beta = 1.75, Pe = 14 (pulsatory pattern); (d) beta = 1.75, Pe = 17.";
+static const char caption_dispersion[] =
+    "Dispersion curves from Linear Stability Analysis, for varying Pe and beta, alpha = 0.1, R = 1. Top row: stable "
+    "to oscillatory instability as Pe increases from 9 to 15, beta = 1.2. Middle row: stable to stationary "
+    "instability as beta decreases from 1.1 to 0.7 at Pe = 6. Bottom row: oscillatory to stationary instability as "
+    "Pe increases from 13 to 20, beta = 1.2. Blue: real part of the leading eigenvalue, red: imaginary part, black "
+    "dotted: lambda = 0.";
+static const char caption_attractors[] =
+    "[(a),(e)] Kymographs of A; [(b),(f)] attractors in the A-I phase space at a typical location; [(c),(g)] "
+    "snapshot of the spatial profile; [(d),(h)] power spectrum of the time series of A at a site with spatial PSDs "
+    "in the insets. Upper row Pe = 13, beta = 1.5, lower row Pe = 48, beta = 3 (R = 1, alpha = 0.1). (b), (c): "
+    "regular limit cycle; (f), (g): chaotic attractor and irregular profile.";
+static const char caption_pe_increasing[] =
+    "Emergence of an illustrative sequence of space-time patterns, ranging from transient Chimera states to "
+    "irregular arrhythmic spatiotemporal patterns, R = 1, alpha = 0.1, beta = 3: (a) Pe = 27, (b) Pe = 35, (c) Pe = "
+    "39, (d) Pe = 48.";
+static const char caption_2regime[] =
+    "Long-lived two-regime transient chimera state. (a) Kymograph. (b) and (c) time evolution of A at locations "
+    "marked by different symbols in the kymograph. (d) mean value mu of A at different sites, markedly different in "
+    "the distinct spatial domains. beta = 1.2, alpha = 0.1, R = 1, Pe = 13.";
+static const char caption_3regime[] =
+    "Three-regime transient chimera state. The kymograph displays the pattern from time 0 to 100. The panels on the "
+    "sides display the time evolution of A at locations marked by different symbols in the kymograph. beta = 3, "
+    "alpha = 0.1, R = 1, Pe = 32. The asymptotic state of the system is pulsatory.";
+static const char caption_robust[] =
+    "Kymographs displaying robust multi-head chimera states, Pe = 21, beta = 2, R = 1, alpha = 0.1. Time ranges from "
+    "400 to 1100, across the four panels, from left to right.";
+static const char caption_incoherence[] =
+    "Dependence of the strength of incoherence S on the Peclet number. beta = 2, alpha = 0.1, R = 1 (blue circles) "
+    "and R = 0.25 (red diamonds). S is 0 for coherent and 1 for completely incoherent states, in (0, 1) for chimera "
+    "states. The emergence of chimera states after Pe ~ 15 is clearly evident for R = 1, while it does not occur for "
+    "R = 0.25.";
+static const char caption_merge[] =
+    "Merging-emerging spatiotemporal dynamics. (a) Kymograph, Pe = 20, R = 1, beta = 1.2, alpha = 0.1. (b) and (c) "
+    "spatial variation of A at t = 190 and t = 194: the emergence and annihilation of concentration peaks.";
+static const char caption_2d_pulsatory[] =
+    "Snapshots of the 2-dimensional domain at different instants: (top row) pulsatory patterns under perturbation at "
+    "one central site; (bottom row) two distinct pulsatory domains under perturbation at two random sites. Heat map "
+    "of A, Pe = 40, beta = 3, R = 1, alpha = 0.1, dt = 0.001, dx = 0.03, Lx = Ly = 5.";
+static const char caption_band[] =
+    "Snapshots of a 2-dimensional rectangular domain, Lx = 20, Ly = 5, at different instants, showing pulsatory "
+    "band-like patterns: synchronized vertical domains, splitting into multi-clusters along the horizontal axis.";
+static const char caption_2d_chimera[] =
+    "Chimera state in two-dimensional systems: the kymograph shows a horizontal section for Pe = 80, beta = 3, R = "
+    "1, alpha = 0.1, Lx = Ly = 5 (left) and Pe = 50, Lx = Ly = 15 (right), alongside time series at two "
+    "representative locations in the two distinct domains, marked by different symbols on the kymograph.";
+static const char caption_merge11[] =
+    "2-mode coupling results: upper row the time series of A_2, lower row the phase portraits in the space of A_2 - "
+    "I_2, for Pe = 20, 40, 50, 58, 68, with beta = 1.75, R = 1, alpha = 0.1, L = 50.";
+static const char caption_merge0[] =
+    "(a) Kymograph of pulsatory patterns of the perturbation A_p, Pe = 27, beta = 3, R = 1, alpha = 0.1, L = 50 and "
+    "(b) amplitude chimera of A_p, Pe = 33 (mode 2 coupling). (c) Kymograph of A for Pe = 11, beta = 2, L = 25 "
+    "(chimera states) and (d) multi-valued stationary states for Pe = 12, beta = 2, L = 40 (3 mode truncation).";
+static const char caption_merge1[] =
+    "(a-e) Reconstructed kymograph with the first 3 dominant SVD modes, three optimal basis functions and the "
+    "relative strength of each mode for Pe = 13, beta = 1.2, R = 1, alpha = 0.1. (f-j) the same for Pe = 15, beta = "
+    "3.";
+static const char caption_merge28[] =
+    "3D attractors of A_1, A_2, A_3 and I_1, I_2, I_3 corresponding to 3 mode coupling, for Pe = 11, beta = 2, R = "
+    "1, alpha = 0.1, L = 25.";
+
+#define RUNS(...) {__VA_ARGS__, NULL}
 const paper_figure_def paper_figures[] = {
-    {{1, "Pe_R", "Phase diagram in (Pe, R), the Hopf bifurcation, and kymographs at Pe = 18, 35, 48",
-      "(a) Phase diagram of the different dynamical patterns that emerge, in the parameter space of the Peclet number "
-      "Pe and the scaled nonlinear growth parameter R, obtained from Linear Stability Analysis. Here alpha = 0.1 and "
-      "beta = 3. The brown colour represents the stable homogeneous steady state, pale blue represents oscillatory "
-      "instability, and yellow represents stationary instability. The black curve represents the linear boundary "
-      "between the stable homogeneous steady state and the regime of oscillatory instability, given by Eqn. 13. "
-      "Further, the best-fit linear boundary, Pe ~ 34 R, between the regime of oscillatory instability and stationary "
-      "instability is also demarcated in black. (Inset) Numerically obtained bifurcation diagram, with Pe varying "
-      "from 11 to 14 (beta = 3, alpha = 0.1, R = 1), clearly showing the transition from homogeneous steady states "
-      "to oscillatory regime, through a supercritical Hopf bifurcation. (b-d) Kymographs for R = 1: (b) Pe = 18 "
-      "(regular pulsatory state), (c) Pe = 35 (chimera state) and (d) Pe = 48 (spatiotemporal chaos)."},
-     {"bif", "pe18", "pe35", "pe48", NULL},
+    {{1, "Pe_R", "Phase diagram in (Pe, R), the Hopf bifurcation, and kymographs at Pe = 18, 35, 48", caption_pe_r},
+     RUNS("bif", "pe18", "pe35", "pe48"),
      fig_pe_r},
-    {{2, "Pe_beta", "Phase diagrams in (Pe, beta) with simulated patterns, and kymographs",
-      "(a) Phase diagram in the parameter space of the Peclet number Pe and asymmetry parameter beta, from Linear "
-      "Stability Analysis, for alpha = 0.1 and R = 1. Brown: stable homogeneous steady state, pale blue: oscillatory "
-      "instability, yellow: stationary instability. Symbols denote the patterns of numerical simulations: circle "
-      "homogeneous steady states, square stationary Turing-like patterns, triangle pulsatory patterns, diamond "
-      "chimera states and star merging-emerging dynamics. (b-d) Kymographs: (b) beta = 0.5, Pe = 5 (stationary "
-      "patterns); (c) beta = 1.75, Pe = 14 (pulsatory pattern); (d) beta = 1.75, Pe = 17."},
-     {"symbols", "b05pe5", "b175pe14", "b175pe17", NULL},
+    {{2, "Pe_beta", "Phase diagrams in (Pe, beta) with simulated patterns, and kymographs", caption_pe_beta},
+     RUNS("symbols", "b05pe5", "b175pe14", "b175pe17"),
      fig_pe_beta},
-    {{3, "dispersion", "Dispersion curves",
-      "Dispersion curves from Linear Stability Analysis, for varying Pe and beta, alpha = 0.1, R = 1. Top row: stable "
-      "to oscillatory instability as Pe increases from 9 to 15, beta = 1.2. Middle row: stable to stationary "
-      "instability as beta decreases from 1.1 to 0.7 at Pe = 6. Bottom row: oscillatory to stationary instability "
-      "as Pe increases from 13 to 20, beta = 1.2. Blue: real part of the leading eigenvalue, red: imaginary part, "
-      "black dotted: lambda = 0."},
-     {NULL},
-     fig_dispersion},
-    {{4, "attractors", "Kymographs, attractors, profiles and spectra at Pe = 13 and Pe = 48",
-      "[(a),(e)] Kymographs of A; [(b),(f)] attractors in the A-I phase space at a typical location; [(c),(g)] "
-      "snapshot of the spatial profile; [(d),(h)] power spectrum of the time series of A at a site with spatial "
-      "PSDs in the insets. Upper row Pe = 13, beta = 1.5, lower row Pe = 48, beta = 3 (R = 1, alpha = 0.1). (b), "
-      "(c): regular limit cycle; (f), (g): chaotic attractor and irregular profile."},
-     {"b15pe13", "pe48", NULL},
+    {{3, "dispersion", "Dispersion curves", caption_dispersion}, {NULL}, fig_dispersion},
+    {{4, "attractors", "Kymographs, attractors, profiles and spectra at Pe = 13 and Pe = 48", caption_attractors},
+     RUNS("b15pe13", "pe48"),
      fig_attractors},
-    {{5, "pe_increasing", "From transient chimeras to irregular patterns as Pe increases",
-      "Emergence of an illustrative sequence of space-time patterns, ranging from transient Chimera states to "
-      "irregular arrhythmic spatiotemporal patterns, R = 1, alpha = 0.1, beta = 3: (a) Pe = 27, (b) Pe = 35, (c) "
-      "Pe = 39, (d) Pe = 48."},
-     {"pe27", "pe35", "pe39", "pe48", "pe35_n512", NULL},
+    {{5, "pe_increasing", "From transient chimeras to irregular patterns as Pe increases", caption_pe_increasing},
+     RUNS("pe27", "pe35", "pe39", "pe48", "pe35_n512"),
      fig_pe_increasing},
-    {{6, "2regime", "Long-lived two-regime transient chimera",
-      "Long-lived two-regime transient chimera state. (a) Kymograph. (b) and (c) time evolution of A at locations "
-      "marked by different symbols in the kymograph. (d) mean value mu of A at different sites, markedly different "
-      "in the distinct spatial domains. beta = 1.2, alpha = 0.1, R = 1, Pe = 13."},
-     {"b12pe13", NULL},
-     fig_2regime},
-    {{7, "3_regime_chimera", "Three-regime transient chimera",
-      "Three-regime transient chimera state. The kymograph displays the pattern from time 0 to 100. The panels on "
-      "the sides display the time evolution of A at locations marked by different symbols in the kymograph. beta = "
-      "3, alpha = 0.1, R = 1, Pe = 32. The asymptotic state of the system is pulsatory."},
-     {"pe32", NULL},
-     fig_3regime},
-    {{8, "robust_chimera", "Robust multi-head chimera, four time windows",
-      "Kymographs displaying robust multi-head chimera states, Pe = 21, beta = 2, R = 1, alpha = 0.1. Time ranges "
-      "from 400 to 1100, across the four panels, from left to right."},
-     {"b2pe21", NULL},
-     fig_robust},
-    {{9, "incoherence", "Strength of incoherence S against Pe",
-      "Dependence of the strength of incoherence S on the Peclet number. beta = 2, alpha = 0.1, R = 1 (blue "
-      "circles) and R = 0.25 (red diamonds). S is 0 for coherent and 1 for completely incoherent states, in (0, 1) "
-      "for chimera states. The emergence of chimera states after Pe ~ 15 is clearly evident for R = 1, while it "
-      "does not occur for R = 0.25."},
-     {"s_vs_pe", NULL},
-     fig_incoherence},
-    {{10, "merge", "Merging-emerging dynamics",
-      "Merging-emerging spatiotemporal dynamics. (a) Kymograph, Pe = 20, R = 1, beta = 1.2, alpha = 0.1. (b) and (c) "
-      "spatial variation of A at t = 190 and t = 194: the emergence and annihilation of concentration peaks."},
-     {"b12pe20", NULL},
-     fig_merge},
-    {{11, "2d_pulsatory", "2D pulsatory patterns on a square",
-      "Snapshots of the 2-dimensional domain at different instants: (top row) pulsatory patterns under perturbation "
-      "at one central site; (bottom row) two distinct pulsatory domains under perturbation at two random sites. Heat "
-      "map of A, Pe = 40, beta = 3, R = 1, alpha = 0.1, dt = 0.001, dx = 0.03, Lx = Ly = 5."},
-     {"c2d_central", "c2d_two", NULL},
+    {{6, "2regime", "Long-lived two-regime transient chimera", caption_2regime}, RUNS("b12pe13"), fig_2regime},
+    {{7, "3_regime_chimera", "Three-regime transient chimera", caption_3regime}, RUNS("pe32"), fig_3regime},
+    {{8, "robust_chimera", "Robust multi-head chimera, four time windows", caption_robust}, RUNS("b2pe21"), fig_robust},
+    {{9, "incoherence", "Strength of incoherence S against Pe", caption_incoherence}, RUNS("s_vs_pe"), fig_incoherence},
+    {{10, "merge", "Merging-emerging dynamics", caption_merge}, RUNS("b12pe20"), fig_merge},
+    {{11, "2d_pulsatory", "2D pulsatory patterns on a square", caption_2d_pulsatory},
+     RUNS("c2d_central", "c2d_two"),
      fig_2d_pulsatory},
-    {{12, "band", "2D pulsatory bands in a rectangle",
-      "Snapshots of a 2-dimensional rectangular domain, Lx = 20, Ly = 5, at different instants, showing pulsatory "
-      "band-like patterns: synchronized vertical domains, splitting into multi-clusters along the horizontal axis."},
-     {"c2d_band", NULL},
-     fig_band},
-    {{13, "2d_chimera_kymo", "2D chimeras: section kymographs with two time series",
-      "Chimera state in two-dimensional systems: the kymograph shows a horizontal section for Pe = 80, beta = 3, R = "
-      "1, alpha = 0.1, Lx = Ly = 5 (left) and Pe = 50, Lx = Ly = 15 (right), alongside time series at two "
-      "representative locations in the two distinct domains, marked by different symbols on the kymograph."},
-     {"c2d_pe80", "c2d_pe50", NULL},
+    {{12, "band", "2D pulsatory bands in a rectangle", caption_band}, RUNS("c2d_band"), fig_band},
+    {{13, "2d_chimera_kymo", "2D chimeras: section kymographs with two time series", caption_2d_chimera},
+     RUNS("c2d_pe80", "c2d_pe50"),
      fig_2d_chimera},
     {{14, "merge11", "Two-mode Galerkin model: time series and phase portraits (printed and corrected equations)",
-      "2-mode coupling results: upper row the time series of A_2, lower row the phase portraits in the space of "
-      "A_2 - I_2, for Pe = 20, 40, 50, 58, 68, with beta = 1.75, R = 1, alpha = 0.1, L = 50."},
-     {"g2_pe20_paper", "g2_pe40_paper", "g2_pe50_paper", "g2_pe58_paper", "g2_pe68_paper", "g2_pe20_proj",
-      "g2_pe40_proj", "g2_pe50_proj", "g2_pe58_proj", "g2_pe68_proj", NULL},
+      caption_merge11},
+     RUNS("g2_pe20_paper", "g2_pe40_paper", "g2_pe50_paper", "g2_pe58_paper", "g2_pe68_paper", "g2_pe20_proj",
+          "g2_pe40_proj", "g2_pe50_proj", "g2_pe58_proj", "g2_pe68_proj"),
      fig_merge11},
-    {{15, "merge0", "Galerkin kymographs: two-mode (printed and corrected) and three-mode models",
-      "(a) Kymograph of pulsatory patterns of the perturbation A_p, Pe = 27, beta = 3, R = 1, alpha = 0.1, L = 50 "
-      "and (b) amplitude chimera of A_p, Pe = 33 (mode 2 coupling). (c) Kymograph of A for Pe = 11, beta = 2, L = "
-      "25 (chimera states) and (d) multi-valued stationary states for Pe = 12, beta = 2, L = 40 (3 mode "
-      "truncation)."},
-     {"g15a_paper", "g15a_proj", "g15b_paper", "g15b_proj", "g3_pe11", "g3_pe12", NULL},
+    {{15, "merge0", "Galerkin kymographs: two-mode (printed and corrected) and three-mode models", caption_merge0},
+     RUNS("g15a_paper", "g15a_proj", "g15b_paper", "g15b_proj", "g3_pe11", "g3_pe12"),
      fig_merge0},
-    {{16, "merge1", "SVD: reconstructions, optimal basis functions and mode energies",
-      "(a-e) Reconstructed kymograph with the first 3 dominant SVD modes, three optimal basis functions and the "
-      "relative strength of each mode for Pe = 13, beta = 1.2, R = 1, alpha = 0.1. (f-j) the same for Pe = 15, beta "
-      "= 3."},
-     {"b12pe13", "b3pe15", "b12pe18", NULL},
+    {{16, "merge1", "SVD: reconstructions, optimal basis functions and mode energies", caption_merge1},
+     RUNS("b12pe13", "b3pe15", "b12pe18"),
      fig_merge1},
-    {{17, "merge28", "Three-mode Galerkin attractors",
-      "3D attractors of A_1, A_2, A_3 and I_1, I_2, I_3 corresponding to 3 mode coupling, for Pe = 11, beta = 2, R "
-      "= 1, alpha = 0.1, L = 25."},
-     {"g3_pe11", NULL},
-     fig_merge28},
+    {{17, "merge28", "Three-mode Galerkin attractors", caption_merge28}, RUNS("g3_pe11"), fig_merge28},
 };
+#undef RUNS
 const size_t paper_nfigures = sizeof paper_figures / sizeof paper_figures[0];
 
 /* unused helper kept for the full-T reference of a run */
