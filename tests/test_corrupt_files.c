@@ -25,6 +25,7 @@
 #include "afsim/config.h"
 #include "afsim/io.h"
 #include "afsim/run.h"
+#include "io/h5util.h"
 #include "testutil.h"
 
 #define CASE_SECONDS 10 /* per case; a healthy case takes milliseconds */
@@ -64,6 +65,44 @@ static afsim_status make_run(const char *path, afsim_error *err) {
   afsim_run_opts opts = {.output = path};
   afsim_run_result res;
   return afsim_simulate(&cfg, &opts, &res, err);
+}
+
+/* Every string attribute of every object (the root's config, status, version ... and
+ * each dataset's units and long_name), read as afsim reads strings (h5u_read_attr_string_alloc,
+ * which checks the global heap first). 1 if one was refused. */
+static herr_t read_string_attr(hid_t loc, const char *name, const H5A_info_t *info, void *data) {
+  (void)info;
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT), type = a >= 0 ? H5Aget_type(a) : -1;
+  int is_string = type >= 0 && H5Tget_class(type) == H5T_STRING;
+  if (type >= 0) H5Tclose(type);
+  if (a >= 0) H5Aclose(a);
+  char *s = NULL;
+  afsim_error e;
+  if (is_string && h5u_read_attr_string_alloc(loc, name, &s, "f", &e) != AFSIM_OK) *(int *)data = 1;
+  free(s);
+  return 0;
+}
+
+static herr_t read_object_strings(hid_t root, const char *name, const H5O_info_t *info, void *data) {
+  (void)info;
+  hid_t o = H5Oopen(root, name, H5P_DEFAULT);
+  if (o < 0) return *(int *)data = 1, 0;
+  hsize_t at = 0;
+  if (H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, &at, read_string_attr, data) < 0) *(int *)data = 1;
+  H5Oclose(o);
+  return 0;
+}
+
+static int read_all_strings(const char *path) {
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_metadata_read_attempts(fapl, 1);
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, fapl);
+  H5Pclose(fapl);
+  if (f < 0) return 1;
+  int refused = 0;
+  if (H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, read_object_strings, &refused) < 0) refused = 1;
+  H5Fclose(f);
+  return refused;
 }
 
 /* Read everything a reader can, then the read-only part of --resume. 0: opened, 1: refused. */
@@ -106,6 +145,7 @@ static int exam(const char *path) {
   afsim_config cfg;
   afsim_checkpoint ck = {0};
   if (afsim_runfile_reopen(&rf, path, &cfg, &ck, &err) != AFSIM_OK) refused = 1;
+  refused |= read_all_strings(path);
   return refused;
 }
 
@@ -138,6 +178,24 @@ static void run_case(const char *path, tally *t) {
   } else {
     t->crashed++;
     fprintf(stderr, "  crash (%s): %s\n", WIFSIGNALED(ws) ? strsignal(WTERMSIG(ws)) : "exit code", path);
+  }
+}
+
+static uint64_t le64(const char *p) {
+  uint64_t v = 0;
+  for (int b = 7; b >= 0; b--) v = v << 8 | (unsigned char)p[b];
+  return v;
+}
+
+/* run_case on a flipped copy; a crash or hang keeps the file under the test directory. */
+static void flip_case(const char *path, const char *copy, long n, long at, int bit, tally *t) {
+  int before = t->crashed + t->hung;
+  run_case(path, t);
+  if (t->crashed + t->hung > before) {
+    char keep[700];
+    snprintf(keep, sizeof keep, "%s/crash-%ld-%d.h5", test_tmpdir(), at, bit);
+    fprintf(stderr, "  (byte %ld, bit %d: kept as %s)\n", at, bit, keep);
+    spit(keep, copy, n);
   }
 }
 
@@ -179,7 +237,8 @@ static int same_bytes(const char *path, const char *b, long n) {
   return same;
 }
 
-int main(void) {
+int main(int argc, char **argv) {
+  const char *source_dir = argc > 1 ? argv[1] : ".";
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   /* debugging aid: examine one kept file in this process (AFSIM_CORRUPT_EXAM=FILE) */
   if (getenv("AFSIM_CORRUPT_EXAM")) return exam(getenv("AFSIM_CORRUPT_EXAM"));
@@ -208,49 +267,68 @@ int main(void) {
   CHECK(tr.crashed == 0 && tr.hung == 0);
   CHECK(tr.refused >= tr.cases - 2); /* all but (at most) the cut just past the last used byte */
 
-  /* 2. single-byte flips spread over the whole file, except inside HDF5 global heap
-   * collections ("GCOL": where variable-length strings such as status, units and long_name
-   * live). HDF5 1.10 does not check the lengths of global-heap objects, so a flipped length
-   * there crashes H5HG_read inside the library (a limitation of HDF5, not of afsim's
-   * readers, which cannot see those bytes; docs/reliability.md). */
-  long gcol_from[16], gcol_to[16];
-  int ngcol = 0;
-  for (long k = 0; k + 16 <= n && ngcol < 16; k++)
-    if (memcmp(orig + k, "GCOL", 4) == 0) {
-      unsigned long long size = 0;
-      for (int b = 7; b >= 0; b--) size = size << 8 | (unsigned char)orig[k + 8 + b];
-      gcol_from[ngcol] = k;
-      gcol_to[ngcol++] = k + (long)(size < (unsigned long long)n ? size : (unsigned long long)(n - k));
-    }
-  tally fl = {0};
-  int in_heap = 0;
+  /* 2. single-byte flips spread over the whole file, the global heap collections
+   * included ("GCOL": where variable-length strings such as config, status, units and
+   * long_name live; HDF5 1.10 trusts the object sizes there, afsim checks them first,
+   * h5u_check_vlen_attr) */
   char *copy = malloc((size_t)n);
+  tally fl = {0};
   enum { FLIPS = 320 };
   for (int i = 0; i < FLIPS && copy; i++) {
     long at = (long)((double)i * (double)(n - 1) / (FLIPS - 1.0));
-    int skip = 0;
-    for (int g = 0; g < ngcol; g++) skip |= at >= gcol_from[g] && at < gcol_to[g];
-    if (skip) {
-      in_heap++;
-      continue;
-    }
     memcpy(copy, orig, (size_t)n);
     copy[at] ^= (char)(1u << (i % 8));
     CHECK(spit(bad, copy, n));
-    int before = fl.crashed + fl.hung;
-    run_case(bad, &fl);
-    if (fl.crashed + fl.hung > before) {
-      char keep[700];
-      snprintf(keep, sizeof keep, "%s/crash-%ld-%d.h5", test_tmpdir(), at, i % 8);
-      fprintf(stderr, "  (byte %ld, bit %d: kept as %s)\n", at, i % 8, keep);
-      spit(keep, copy, n);
-    }
+    flip_case(bad, copy, n, at, i % 8, &fl);
   }
   printf("byte flips: %d cases: %d opened, %d refused, %d crashed, %d hung; slowest %.3f s\n", fl.cases, fl.opened,
          fl.refused, fl.crashed, fl.hung, fl.worst_s);
-  printf("byte flips: %d of %d positions inside the global heap (%d collections) left out\n", in_heap, FLIPS, ngcol);
   CHECK(fl.crashed == 0 && fl.hung == 0);
-  CHECK(fl.cases + in_heap == FLIPS && fl.cases >= 200); /* 200+ flips examined */
+  CHECK(fl.cases == FLIPS);
+
+  /* 2b. inside every global heap collection: each byte of its header and of each object's
+   * index and size fields (the low byte of the index, the three low bytes and the high byte of
+   * the size: where a flip used to crash H5HG_read), and the fuzzer's input
+   * that crashed it (tests/fuzz/known) */
+  tally gh = {0};
+  int ngcol = 0, heap_refused = 0;
+  for (long k = 0; copy && k + 16 <= n; k++) {
+    if (memcmp(orig + k, "GCOL", 4) != 0) continue;
+    ngcol++;
+    long size = (long)le64(orig + k + 8);
+    if (size > n - k) size = n - k;
+    long pos[2048];
+    int np = 0;
+    for (int b = 0; b < 16; b++) pos[np++] = k + b;
+    for (long p = 16; p + 16 <= size && np + 10 <= 2048;) {
+      unsigned idx = (unsigned char)orig[k + p] | (unsigned)(unsigned char)orig[k + p + 1] << 8;
+      long osize = (long)le64(orig + k + p + 8);
+      pos[np++] = k + p; /* object index (low byte) */
+      for (int b = 8; b < 11; b++) pos[np++] = k + p + b; /* object size: low bytes ... */
+      pos[np++] = k + p + 15;                              /* ... and the highest */
+      if (idx == 0 || osize < 0 || osize > size) break;   /* the free space closes the collection */
+      p += 16 + ((osize + 7) & ~7L);
+    }
+    for (int j = 0; j < np; j++) {
+      memcpy(copy, orig, (size_t)n);
+      copy[pos[j]] ^= (char)(1u << (j % 8));
+      CHECK(spit(bad, copy, n));
+      int before = gh.refused;
+      flip_case(bad, copy, n, pos[j], j % 8, &gh);
+      heap_refused += gh.refused > before;
+    }
+  }
+  char known[1024];
+  snprintf(known, sizeof known, "%s/tests/fuzz/known/hdf5-h5hg_read-overlap.h5", source_dir);
+  int known_before = gh.refused;
+  run_case(known, &gh);
+  CHECK(gh.refused == known_before + 1); /* refused, no crash */
+  printf("global heap: %d collections, %d cases (headers, object indices and sizes; the fuzzer's input): %d opened, "
+         "%d refused, %d crashed, %d hung; slowest %.3f s\n",
+         ngcol, gh.cases, gh.opened, gh.refused, gh.crashed, gh.hung, gh.worst_s);
+  CHECK(ngcol >= 1 && gh.cases > 100);
+  CHECK(gh.crashed == 0 && gh.hung == 0);
+  CHECK(heap_refused > gh.cases / 4); /* most such flips are caught, not read as other strings */
 
   /* 3. every byte of the active checkpoint slot: refused, file untouched */
   int slot = active_slot(good);

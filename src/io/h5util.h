@@ -55,6 +55,12 @@ afsim_status h5u_attr_string(hid_t loc, const char *name, const char *v, const c
 afsim_status h5u_config_attrs(hid_t loc, const afsim_config *cfg, const char *config_text, const char *file,
                               afsim_error *err);
 
+/* Check the global heap objects that variable-length string attribute a refers to before
+ * HDF5 reads them (HDF5 1.10 trusts their sizes: a flipped byte there crashes H5HG_read):
+ * AFSIM_ERR_INPUT "FILE: corrupt file: attribute NAME: global heap collection at ADDR:
+ * WHAT" if the collection is not as HDF5 writes it. h5u_read_attr_string* call it. */
+afsim_status h5u_check_vlen_attr(hid_t a, const char *name, const char *file, afsim_error *err);
+
 /* Read a string attribute (fixed or variable length) into buf (truncated to len - 1);
  * AFSIM_ERR_INPUT if absent or not a string. */
 afsim_status h5u_read_attr_string(hid_t loc, const char *name, char *buf, size_t len, const char *file,
