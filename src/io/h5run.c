@@ -1084,6 +1084,16 @@ static hid_t open_readonly(const char *path) {
   return f;
 }
 
+/* A run file is a regular file: a FIFO or a device would block the open (until a writer
+ * comes) or be read as a stream, which HDF5 cannot do; refused at once instead. */
+static afsim_status check_regular(const char *path, afsim_error *err) {
+  struct stat sb;
+  if (stat(path, &sb) != 0)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "%s: cannot read the file (%s)", path, strerror(errno));
+  if (!S_ISREG(sb.st_mode)) return afsim_error_set(err, AFSIM_ERR_INPUT, "%s: not a regular file", path);
+  return AFSIM_OK;
+}
+
 /* Check that f is an afsim run file (errors name what is missing). */
 static afsim_status check_run_file(hid_t f, const char *path, afsim_error *err) {
   if (H5Aexists(f, "afsim_version") <= 0)
@@ -1509,6 +1519,8 @@ afsim_status afsim_runreader_open(afsim_runreader **rp, const char *path, afsim_
   if (!path || !*path) return afsim_error_set(err, AFSIM_ERR_INPUT, "empty run file name");
   if (access(path, R_OK) != 0)
     return afsim_error_set(err, AFSIM_ERR_INPUT, "%s: cannot read the file (%s)", path, strerror(errno));
+  afsim_status rst = check_regular(path, err);
+  if (rst != AFSIM_OK) return rst;
   if (H5Fis_hdf5(path) <= 0) {
     H5Eclear2(H5E_DEFAULT);
     return afsim_error_set(err, AFSIM_ERR_INPUT, "%s: not an HDF5 file", path);
@@ -1797,6 +1809,7 @@ afsim_status afsim_runfile_reopen(afsim_runfile **rfp, const char *path, afsim_c
   }
   /* Refuse a file that a live process is writing (HDF5 alone would let this open go
    * through once that writer is in SWMR mode). */
+  if (st == AFSIM_OK) st = check_regular(source, err);
   if (st == AFSIM_OK) st = lock_run_file(source, 0, &rf->lock_fd, err);
   if (st == AFSIM_OK && !ck->u) {
     /* First call: the length of the state, and the configuration; nothing changes. */

@@ -11,6 +11,7 @@
  * mix without any rank idling while work is left. */
 #include <cblas.h>
 #include <errno.h>
+#include <malloc.h>
 #include <math.h>
 #include <mpi.h>
 #include <pthread.h>
@@ -18,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -145,7 +147,21 @@ static size_t take_outcomes(engine *e, outcome *out, double wait_s) {
   return n;
 }
 
+/* Under an address-space limit (ulimit -v), glibc cannot reserve the 64 MB heap of a
+ * thread's own malloc arena; every allocation of a worker then tries and fails that
+ * mmap first: measured, a sweep of two 1D runs took 28 s instead of 1 s under 100-200 MB
+ * (200000 mmap calls, half failing). One arena for all threads avoids it; threads then
+ * share the main arena's lock, which the workers, allocating only between runs, do not
+ * feel. The process-wide setting is made only when such a limit is set. */
+static void one_arena_under_limit(void) {
+#ifdef M_ARENA_MAX
+  struct rlimit rl;
+  if (getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY) mallopt(M_ARENA_MAX, 1);
+#endif
+}
+
 static afsim_status engine_start(engine *e, pthread_t *threads, afsim_error *err) {
+  one_arena_under_limit();
   pthread_condattr_t ca;
   pthread_condattr_init(&ca);
   pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
@@ -157,11 +173,13 @@ static afsim_status engine_start(engine *e, pthread_t *threads, afsim_error *err
   e->queue = malloc(e->qcap * sizeof *e->queue);
   e->ring = malloc(e->rcap * sizeof *e->ring);
   if (!e->queue || !e->ring) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-  for (int t = 0; t < e->jobs; t++)
-    if (pthread_create(&threads[t], NULL, worker_main, e) != 0) {
+  for (int t = 0; t < e->jobs; t++) {
+    int rc = pthread_create(&threads[t], NULL, worker_main, e); /* returns the error; errno is not set */
+    if (rc != 0) {
       e->jobs = t;
-      return afsim_error_set(err, AFSIM_ERR_NOMEM, "cannot start worker thread %d: %s", t + 1, strerror(errno));
+      return afsim_error_set(err, AFSIM_ERR_NOMEM, "cannot start worker thread %d: %s", t + 1, strerror(rc));
     }
+  }
   return AFSIM_OK;
 }
 

@@ -4,6 +4,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdint.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 
@@ -108,6 +110,33 @@ static afsim_status analyse(const afsim_sweep_plan *plan, const afsim_config *cf
   return st;
 }
 
+/* Address space a run needs beyond what it allocates itself with checks: FFTW's planner
+ * and thread set-up allocate through FFTW's own malloc, which aborts the process on
+ * failure ("fftw: alloc.c:29: assertion failed: p", measured under ulimit -v 80 MB). So
+ * before each run that much is allocated and given back at once: under an address-space
+ * limit too tight for it, the run fails with out-of-memory (exit 1) instead of an abort.
+ * The figure (16 MB and 64 doubles a grid point) is well above what FFTW's set-up and
+ * planning of every batch size took in the runs measured (docs/reliability.md). It is a
+ * check, not a reservation: a concurrent job may still take the space in between. */
+#define HEADROOM_FIXED (16.0 * 1024 * 1024)
+#define HEADROOM_PER_POINT (64.0 * sizeof(double))
+
+static afsim_status check_headroom(const afsim_config *cfg, size_t run, afsim_error *err) {
+  double bytes = HEADROOM_FIXED + HEADROOM_PER_POINT * afsim_config_npoints(cfg);
+  void *p = bytes < 0.5 * (double)SIZE_MAX ? malloc((size_t)bytes) : NULL;
+  if (p) {
+    free(p);
+    return AFSIM_OK;
+  }
+  struct rlimit rl;
+  char limit[64] = "";
+  if (getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY)
+    snprintf(limit, sizeof limit, " (address-space limit %.0f MB)", (double)rl.rlim_cur / 1048576.0);
+  return afsim_error_set(err, AFSIM_ERR_NOMEM,
+                         "run %zu: out of memory: cannot get %.0f MB for its transforms and arrays%s", run,
+                         bytes / 1048576.0, limit);
+}
+
 afsim_status afsim_sweep_run_one(const afsim_sweep_plan *plan, size_t run, const char *keep_dir,
                                  volatile sig_atomic_t *stop, afsim_sweep_record *rec, afsim_error *err) {
   /* the run is single-threaded in the calling thread, so that thread's CPU time is its cost
@@ -176,7 +205,12 @@ afsim_status afsim_sweep_run_one(const afsim_sweep_plan *plan, size_t run, const
     ro.sample_ctx = &col;
   }
   afsim_run_result res;
-  afsim_status st = afsim_simulate(&cfg, &ro, &res, &e);
+  afsim_status st = check_headroom(&cfg, run, err);
+  if (st != AFSIM_OK) {
+    free(col.kymo);
+    return st;
+  }
+  st = afsim_simulate(&cfg, &ro, &res, &e);
   if (st == AFSIM_INTERRUPTED) {
     free(col.kymo);
     return AFSIM_INTERRUPTED;
