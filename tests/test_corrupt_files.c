@@ -10,7 +10,11 @@
  *   - /x with another length than /A (the heap overflow of afsim_runreader_grid): bad
  *     input, naming /x;
  *   - a checkpoint whose time does not match its sample in /t (the file written without
- *     a checksum, as older files are): refused by the cross-check alone. */
+ *     a checksum, as older files are): refused by the cross-check alone;
+ *   - a flipped byte in a chunk of /A, /I or /t: "corrupt data in /A ..." (their
+ *     Fletcher-32 checksums), bad input.
+ * Flips inside HDF5's global heap (variable-length strings) are included: afsim checks a
+ * collection before HDF5 reads it (h5u_check_vlen_attr). */
 #include <hdf5.h>
 #include <signal.h>
 #include <stdint.h>
@@ -413,6 +417,52 @@ int main(int argc, char **argv) {
     st = afsim_runfile_reopen(&rf, bad, &cfg, &ck, &err);
     CHECK_MSG(st == AFSIM_ERR_INPUT && strstr(err.msg, "sample"), "%d %s", st, err.msg);
   }
+
+  /* 6. sample data carries a checksum (Fletcher-32 per chunk): a flipped byte in the last
+   * chunk of /A, /I or /t is refused as corrupt data naming the dataset, never read as
+   * other numbers; the intact file reads */
+  const char *sampled[] = {"A", "I", "t"};
+  int caught = 0;
+  for (size_t k = 0; k < sizeof sampled / sizeof *sampled && copy; k++) {
+    hid_t cf = H5Fopen(good, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t cd = H5Dopen2(cf, sampled[k], H5P_DEFAULT), cs = H5Dget_space(cd), pl = H5Dget_create_plist(cd);
+    hsize_t nchunks = 0, coff[3], csize = 0;
+    haddr_t caddr = HADDR_UNDEF;
+    unsigned mask = 0;
+    H5Dget_num_chunks(cd, cs, &nchunks);
+    if (nchunks > 0) H5Dget_chunk_info(cd, cs, nchunks - 1, coff, &mask, &caddr, &csize);
+    int has_sum = 0;
+    for (int fi = 0; fi < H5Pget_nfilters(pl); fi++) {
+      unsigned flags;
+      size_t nv = 0;
+      has_sum |= H5Pget_filter2(pl, (unsigned)fi, &flags, &nv, NULL, 0, NULL, NULL) == H5Z_FILTER_FLETCHER32;
+    }
+    H5Pclose(pl);
+    H5Sclose(cs);
+    H5Dclose(cd);
+    H5Fclose(cf);
+    CHECK_MSG(has_sum && caddr != HADDR_UNDEF && csize > 4, "/%s: Fletcher-32 %d, last chunk at %llu", sampled[k],
+              has_sum, (unsigned long long)caddr);
+    if (caddr == HADDR_UNDEF || csize <= 4) continue;
+    memcpy(copy, orig, (size_t)n);
+    copy[caddr + csize / 2] ^= 0x04;
+    CHECK(spit(bad, copy, n));
+    afsim_runreader *rr = NULL;
+    st = afsim_runreader_open(&rr, bad, &err);
+    CHECK_MSG(st == AFSIM_OK, "%s", err.msg);
+    if (st != AFSIM_OK) continue;
+    long nt = afsim_runreader_nt(rr);
+    double *buf = malloc((size_t)nt * afsim_runreader_npoints(rr) * sizeof(double) + 8);
+    st = sampled[k][0] == 't' ? afsim_runreader_times(rr, buf, &err)
+                              : afsim_runreader_fields(rr, sampled[k], 0, nt, buf, &err);
+    char want[32];
+    snprintf(want, sizeof want, "corrupt data in /%s", sampled[k]);
+    CHECK_MSG(st == AFSIM_ERR_INPUT && strstr(err.msg, want), "/%s flipped: %d %s", sampled[k], st, err.msg);
+    caught += st == AFSIM_ERR_INPUT && strstr(err.msg, want) != NULL;
+    free(buf);
+    afsim_runreader_close(rr);
+  }
+  printf("sample chunks: %d of 3 flips refused as corrupt data\n", caught);
 
   free(copy);
   free(orig);

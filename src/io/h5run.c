@@ -251,6 +251,10 @@ static hid_t growing_dataset(hid_t loc, const char *name, int rank, const hsize_
   if (dcpl >= 0) H5Pset_chunk(dcpl, rank, chunk);
   /* output.compress: byte shuffle then deflate (docs/io.md has the measurement behind the default) */
   if (dcpl >= 0 && deflate > 0) H5Pset_shuffle(dcpl), H5Pset_deflate(dcpl, (unsigned)deflate);
+  /* a Fletcher-32 checksum per chunk (of the stored, compressed bytes: the last filter), so
+   * that a reader refuses an altered chunk instead of analysing other numbers; the values
+   * are unchanged (docs/reliability.md has its cost) */
+  if (dcpl >= 0) H5Pset_fletcher32(dcpl);
   hid_t d = space >= 0 && dcpl >= 0 ? H5Dcreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, dapl) : -1;
   if (dapl >= 0) H5Pclose(dapl);
   if (dcpl >= 0) H5Pclose(dcpl);
@@ -1084,6 +1088,34 @@ static hid_t open_readonly(const char *path) {
   return f;
 }
 
+/* H5Ewalk2 callback: does an error of the stack come from the Fletcher-32 filter? */
+static herr_t is_checksum_error(unsigned n, const H5E_error2_t *e, void *data) {
+  (void)n;
+  if (e->desc && strstr(e->desc, "Fletcher32")) *(int *)data = 1;
+  return 0;
+}
+
+/* Right after a failed H5Dread (the next API call clears HDF5's error stack): did HDF5's
+ * Fletcher-32 filter find a chunk altered since it was written? */
+static int checksum_failed(void) {
+  int found = 0;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, is_checksum_error, &found);
+  return found;
+}
+
+/* A failed read of what (e.g. "samples [0, 10)") of dataset /name: bad input either way,
+ * "corrupt data in /NAME (WHAT): ..." when checksum (checksum_failed()) says so. */
+static afsim_status read_failed(afsim_error *err, const char *path, const char *name, const char *what,
+                                int checksum) {
+  if (checksum) {
+    H5Eclear2(H5E_DEFAULT);
+    return afsim_error_set(err, AFSIM_ERR_INPUT,
+                           "%s: corrupt data in /%s (%s): its checksum does not match (changed since it was written)",
+                           path, name, what);
+  }
+  return h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot read %s of /%s", what, name);
+}
+
 /* A run file is a regular file: a FIFO or a device would block the open (until a writer
  * comes) or be read as a stream, which HDF5 cannot do; refused at once instead. */
 static afsim_status check_regular(const char *path, afsim_error *err) {
@@ -1413,10 +1445,15 @@ static afsim_status check_checkpoint(hid_t f, const char *path, const afsim_conf
   hid_t fs = td >= 0 ? H5Dget_space(td) : -1, ms = H5Screate_simple(1, &one, NULL);
   herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, &at, NULL, &one, NULL) : -1;
   if (rc >= 0) rc = H5Dread(td, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, &ts);
+  int bad_sum = rc < 0 && checksum_failed();
   if (ms >= 0) H5Sclose(ms);
   if (fs >= 0) H5Sclose(fs);
   if (td >= 0) H5Dclose(td);
-  if (rc < 0) return h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot read /t[%ld]", ck->sample_count - 1);
+  if (rc < 0) {
+    char what[64];
+    snprintf(what, sizeof what, "sample %ld", ck->sample_count - 1);
+    return read_failed(err, path, "t", what, bad_sum);
+  }
   if (ts != ck->t)
     return afsim_error_set(err, AFSIM_ERR_INPUT,
                            "%s: inconsistent checkpoint: time %.17g, but sample %ld of /t is at %.17g", path, ck->t,
@@ -1586,9 +1623,10 @@ afsim_status afsim_runreader_times(afsim_runreader *r, double *t, afsim_error *e
   hid_t ms = H5Screate_simple(1, &count, NULL);
   herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) : -1;
   if (rc >= 0) rc = H5Dread(r->t, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, t);
+  int bad_sum = rc < 0 && checksum_failed();
   if (ms >= 0) H5Sclose(ms);
   if (fs >= 0) H5Sclose(fs);
-  if (rc < 0) return h5u_fail(err, AFSIM_ERR_INPUT, r->path, "cannot read /t");
+  if (rc < 0) return read_failed(err, r->path, "t", "the times", bad_sum);
   return AFSIM_OK;
 }
 
@@ -1632,10 +1670,14 @@ afsim_status afsim_runreader_fields(afsim_runreader *r, const char *name, long f
   hid_t fs = H5Dget_space(d), ms = H5Screate_simple(r->dim + 1, cnt, NULL);
   herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) : -1;
   if (rc >= 0) rc = H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out);
+  int bad_sum = rc < 0 && checksum_failed();
   if (ms >= 0) H5Sclose(ms);
   if (fs >= 0) H5Sclose(fs);
-  if (rc < 0) return h5u_fail(err, AFSIM_ERR_INPUT, r->path, "cannot read samples [%ld, %ld) of /%s", first,
-                              first + count, name);
+  if (rc < 0) {
+    char what[96];
+    snprintf(what, sizeof what, "samples [%ld, %ld)", first, first + count);
+    return read_failed(err, r->path, name, what, bad_sum);
+  }
   return AFSIM_OK;
 }
 
@@ -1655,9 +1697,14 @@ afsim_status afsim_runreader_series(afsim_runreader *r, const char *name, size_t
   hid_t fs = H5Dget_space(d), ms = H5Screate_simple(1, &n, NULL);
   herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) : -1;
   if (rc >= 0) rc = H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out);
+  int bad_sum = rc < 0 && checksum_failed();
   if (ms >= 0) H5Sclose(ms);
   if (fs >= 0) H5Sclose(fs);
-  if (rc < 0) return h5u_fail(err, AFSIM_ERR_INPUT, r->path, "cannot read the series of /%s at point %zu", name, site);
+  if (rc < 0) {
+    char what[96];
+    snprintf(what, sizeof what, "the series at point %zu", site);
+    return read_failed(err, r->path, name, what, bad_sum);
+  }
   return AFSIM_OK;
 }
 
@@ -1681,9 +1728,15 @@ afsim_status afsim_runreader_section(afsim_runreader *r, const char *name, int i
   hid_t fs = H5Dget_space(d), ms = H5Screate_simple(2, mdim, NULL);
   herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, step, cnt, block) : -1;
   if (rc >= 0) rc = H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out);
+  int bad_sum = rc < 0 && checksum_failed();
   if (ms >= 0) H5Sclose(ms);
   if (fs >= 0) H5Sclose(fs);
-  if (rc < 0) return h5u_fail(err, AFSIM_ERR_INPUT, r->path, "cannot read row %d of /%s", iy, name);
+  if (rc < 0) {
+    char what[96];
+    if (r->dim == 2) snprintf(what, sizeof what, "row %d of samples %ld to %ld", iy, first, first + (count - 1) * stride);
+    else snprintf(what, sizeof what, "samples %ld to %ld", first, first + (count - 1) * stride);
+    return read_failed(err, r->path, name, what, bad_sum);
+  }
   return AFSIM_OK;
 }
 
