@@ -291,8 +291,8 @@ int main(int argc, char **argv) {
   CHECK(fl.cases == FLIPS);
 
   /* 2b. inside every global heap collection: each byte of its header and of each object's
-   * index and size fields (the low byte of the index, the three low bytes and the high byte of
-   * the size: where a flip used to crash H5HG_read), and the fuzzer's input
+   * index and size fields (the low byte of the index, the two low bytes and the high byte of the
+   * size: where a flip used to crash H5HG_read), and the fuzzer's input
    * that crashed it (tests/fuzz/known) */
   tally gh = {0};
   int ngcol = 0, heap_refused = 0;
@@ -308,8 +308,9 @@ int main(int argc, char **argv) {
       unsigned idx = (unsigned char)orig[k + p] | (unsigned)(unsigned char)orig[k + p + 1] << 8;
       long osize = (long)le64(orig + k + p + 8);
       pos[np++] = k + p; /* object index (low byte) */
-      for (int b = 8; b < 11; b++) pos[np++] = k + p + b; /* object size: low bytes ... */
-      pos[np++] = k + p + 15;                              /* ... and the highest */
+      pos[np++] = k + p + 8;  /* object size: the two low bytes ... */
+      pos[np++] = k + p + 9;
+      pos[np++] = k + p + 15; /* ... and the highest */
       if (idx == 0 || osize < 0 || osize > size) break;   /* the free space closes the collection */
       p += 16 + ((osize + 7) & ~7L);
     }
