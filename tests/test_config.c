@@ -79,7 +79,7 @@ static void test_validation(void) {
   expect_bad("domain.N=12.5", "not an integer");
   expect_bad("model.stress=cubic", "saturating or linear");
   expect_bad("domain.dealias=1/2", "none or 2/3");
-  expect_bad("time.scheme=euler", "time.scheme = 'euler': must be imex-euler, etdrk4, adaptive or lawson-rk4");
+  expect_bad("time.scheme=euler", "time.scheme = 'euler': must be imex-euler, etdrk4, adaptive, lawson-rk4 or lawson-bs32");
   expect_bad("init.type=wave", "init.type = 'wave': must be gauss, gauss2, mode, random or file");
   expect_bad("model.nope=1", "unknown key 'nope'");
   expect_bad("physics.Pe=1", "unknown section 'physics'");
