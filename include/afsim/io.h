@@ -133,6 +133,13 @@ void afsim_runfile_discard(afsim_runfile *rf);
 
 typedef struct afsim_runreader afsim_runreader;
 
+/* Check every variable-length string attribute of every object of the HDF5 file at path as
+ * afsim's readers check the strings they read: the global heap collection holding it is as
+ * HDF5 writes it (HDF5 1.10 trusts its sizes, and a flipped byte there crashes H5HG_read).
+ * For callers that read a whole file with the HDF5 API themselves (the Python module).
+ * AFSIM_ERR_INPUT "PATH: corrupt file: attribute NAME: ..." or "cannot open". */
+afsim_status afsim_h5_check_strings(const char *path, afsim_error *err);
+
 /* Open a run file for reading. AFSIM_ERR_INPUT if it is not an afsim run (no
  * afsim_version attribute or missing /t, /A, /I), naming what is missing. */
 afsim_status afsim_runreader_open(afsim_runreader **r, const char *path, afsim_error *err);

@@ -5,9 +5,17 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "afsim/io.h"
 #include "core.h"
 
+/* The file, opened after its string attributes were checked (afsim_h5_check_strings: a
+ * corrupt one raises FileError instead of crashing HDF5); -1 with the exception set. */
 static hid_t open_file(const char *path) {
+  afsim_error err;
+  if (afsim_h5_check_strings(path, &err) != AFSIM_OK) {
+    PyErr_SetString(afpy_FileError, err.msg);
+    return -1;
+  }
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
@@ -156,7 +164,10 @@ static PyObject *attrs_of(hid_t loc) {
 
 PyObject *afpy_h5_attrs(const char *path) {
   hid_t f = open_file(path);
-  if (f < 0) return PyErr_Format(afpy_FileError, "%s: cannot open the HDF5 file", path), NULL;
+  if (f < 0) {
+    if (!PyErr_Occurred()) PyErr_Format(afpy_FileError, "%s: cannot open the HDF5 file", path);
+    return NULL;
+  }
   PyObject *d = attrs_of(f);
   H5Fclose(f);
   return d;
@@ -191,7 +202,7 @@ PyObject *afpy_h5_read(PyObject *self, PyObject *args) {
   const char *path = PyBytes_AS_STRING(bytes);
   hid_t f = open_file(path);
   if (f < 0) {
-    PyErr_Format(afpy_FileError, "%s: cannot open the HDF5 file", path);
+    if (!PyErr_Occurred()) PyErr_Format(afpy_FileError, "%s: cannot open the HDF5 file", path);
     Py_DECREF(bytes);
     return NULL;
   }

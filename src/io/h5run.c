@@ -69,7 +69,7 @@ struct afsim_runfile {
   size_t npoints, state_len;
   long samples;
   int active_slot;                 /* checkpoint slot in use (-1: none yet) */
-  double last_flush;               /* CLOCK_MONOTONIC seconds */
+  double last_flush;               /* afsim_wall_time() seconds */
   double last_append;
   pending_attr *attrs;
   int lock_fd;                     /* descriptor holding the writer's lock on the file, or -1 */
@@ -96,12 +96,6 @@ struct afsim_runreader {
   long nt;
   afsim_config cfg;
 };
-
-static double monotonic_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* Modification time of p in nanoseconds, or -1 if it does not exist. */
 static long long mtime_ns(const char *p) {
@@ -318,7 +312,7 @@ static afsim_status make_sample_space(afsim_runfile *rf, afsim_error *err) {
 static afsim_status start_swmr(afsim_runfile *rf, afsim_error *err) {
   if (H5Fstart_swmr_write(rf->file) < 0)
     return h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot start SWMR writing");
-  rf->last_flush = rf->last_append = monotonic_seconds();
+  rf->last_flush = rf->last_append = afsim_wall_time();
   rf->writing = 1;
   return AFSIM_OK;
 }
@@ -544,7 +538,7 @@ static afsim_status flush(afsim_runfile *rf, afsim_error *err) {
   errno = 0;
   if (H5Fflush(rf->file, H5F_SCOPE_LOCAL) < 0)
     return write_failed(rf, h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot flush"));
-  rf->last_flush = monotonic_seconds();
+  rf->last_flush = afsim_wall_time();
   rf->flushed = rf->samples;
   /* The XDMF sidecar lists the flushed samples; rewritten whenever their number has grown
    * by half (and at close), so all rewrites together cost at most ~3 final sidecars. */
@@ -612,7 +606,7 @@ afsim_status afsim_runfile_append_velocity(afsim_runfile *rf, double t, const do
   rf->samples++;
   /* Flush once a second; and every sample when samples come slowly (more than half
    * the interval apart), so that none waits long for the next append to reach the disk. */
-  double now = monotonic_seconds(), since_append = now - rf->last_append;
+  double now = afsim_wall_time(), since_append = now - rf->last_append;
   rf->last_append = now;
   if (now - rf->last_flush >= FLUSH_INTERVAL_S || since_append >= 0.5 * FLUSH_INTERVAL_S) return flush(rf, err);
   return AFSIM_OK;
