@@ -533,6 +533,92 @@ static void add_stats(afsim_stats *sum, const afsim_stats *s, int first) {
   sum->h_next = s->h_next;
 }
 
+/* One segment of a refining run: afsim_integrate from o->t0 on the current grid until the
+ * end or the watch's next event (s: the state stepped; see integrate_refining). */
+static afsim_status run_segment(run_ctx *c, double *s, double *u, const afsim_driver_opts *o,
+                                const afsim_observer *ob, afsim_stats *st, double *h, afsim_error *e) {
+  c->event = EVENT_NONE;
+  c->since_check = 0;
+  afsim_pde_watch_reset(stepping(c));
+  keep_good(c, s, o->t0, *h);
+  afsim_error_clear(e);
+  return c->dist ? afsim_integrate(afsim_dist_run_system(c->dist), s, o, afsim_dist_run_observer(c->dist, ob), st,
+                                   h, e)
+                 : afsim_integrate(afsim_pde_system(c->pde), u, o, ob, st, h, e);
+}
+
+/* The options of the next segment, from t_new on (at_sample: the sample at t_new is still to
+ * be taken), with the sampling grid of the whole run (origin). */
+static void restart_at(const run_ctx *c, afsim_driver_opts *o, double t_new, int at_sample, double origin) {
+  o->t0 = t_new;
+  o->sample_at_start = at_sample;
+  o->first_sample_index = at_sample ? c->res->samples : c->res->samples - 1;
+  o->step_index0 = llround(t_new / o->dt);
+  o->use_sample_origin = 1;
+  o->sample_origin = origin;
+}
+
+/* The directions to refine after a refine event or a failed segment (e: its error); 0 where
+ * the grid is already the finest in every direction that would help. */
+static int refine_direction(run_ctx *c, const afsim_error *e) {
+  if (c->event != EVENT_REFINE) { /* the watchdog or the step control gave up: under-resolved */
+    c->neg_only = 0;
+    snprintf(c->event_why, sizeof c->event_why, "%.500s", e->msg);
+    c->event_dir = 1;
+    if (c->dim == 2) {
+      afsim_tail tl;
+      watch_tail(c, stepping(c), c->good, &tl);
+      c->event_dir = fmax(tl.tail[0][1], tl.tail[1][1]) > fmax(tl.tail[0][0], tl.tail[1][0]) ? 2 : 1;
+    }
+  }
+  int dir = c->event_dir;
+  if ((dir & 1) && c->nx >= c->nx_max) dir &= ~1;
+  if ((dir & 2) && c->ny >= c->ny_max) dir &= ~2;
+  if (!dir && c->dim == 2 && c->event_dir != 3) dir = (c->event_dir == 1 ? 2 : 1) & ((c->nx < c->nx_max) | (c->ny < c->ny_max) << 1);
+  return dir;
+}
+
+/* Only a value below -REFINE_NEG_TOL, on the finest grid, with the tails below refine_tol: a
+ * depleted field's time error, which no grid cures. Go on (from the last good state, so no
+ * sample is lost), record it (solver_A_min, solver_I_min), say so. */
+static void ignore_negative(run_ctx *c, double *s, afsim_driver_opts *o, double *h, double origin) {
+  c->neg_off = 1;
+  warn(c,
+       "%.500s on the finest grid (domain.N_max) with the spectral tails below domain.refine_tol: "
+       "not refining for negative values from here on (lower time.rtol to reduce them)",
+       c->event_why);
+  memcpy(s, c->good, step_len(c) * sizeof(double));
+  *h = c->h_good;
+  restart_at(c, o, c->t_good, 0, origin);
+}
+
+/* The run stops unresolved on the finest grid: the error names the steepest structure and
+ * the cure (s: the state stepped, u: process 0's global buffer). */
+static afsim_status not_resolved(run_ctx *c, const double *s, double *u, afsim_error *err) {
+  const char *fixed_note = c->stepper->embedded_order > 0 ? "" : ", lower time.dt";
+  double xw, yw, width;
+  int field;
+  if (c->dist) afsim_dist_run_gather_from(c->dist, s, u); /* process 0 looks at the whole state */
+  if (c->pde) steepest(c, c->pde, u, &xw, &yw, &width, &field);
+  else xw = yw = width = 0, field = 0;
+  double dx = (c->dim == 2 ? c->cfg->domain.Lx : c->cfg->domain.L) / c->nx;
+  c->nmax_stop = 1;
+  if (c->dim == 2)
+    return afsim_error_set(err, AFSIM_ERR_RUN,
+                           "not resolved on the finest grid Nx x Ny = %d x %d (domain.N_max): %s; the steepest "
+                           "structure (%s) is at (x, y) = (%.6g, %.6g), %.3g wide (%.2g grid spacings); cure: "
+                           "raise domain.N_max (e.g. %d)%s or see docs/numerics.md (finite-time collapse)",
+                           c->nx, c->ny, c->event_why, field ? "I" : "A", xw, yw, width, width / dx,
+                           2 * (c->nx > c->ny ? c->nx : c->ny), fixed_note);
+  return afsim_error_set(err, AFSIM_ERR_RUN,
+                         "not resolved on the finest grid N = %d (domain.N_max): %s; the steepest structure (%s) "
+                         "is at x = %.6g, %.3g wide (%.2g grid spacings); cure: raise domain.N_max (e.g. %d)"
+                         "%sor see docs/numerics.md (finite-time collapse)",
+                         c->nx, c->event_why, field ? "I" : "A", xw, width, width / dx, 2 * c->nx,
+                         *fixed_note ? ", lower time.dt (a fixed step that is stable on a coarse grid "
+                                       "need not be on a fine one), " : " ");
+}
+
 /* afsim_integrate segment by segment, changing the grid at the watch's events. */
 static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver_opts *d0, const afsim_observer *obs,
                                        afsim_stats *stats, double *h, afsim_error *err) {
@@ -546,16 +632,9 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
     /* the state stepped: u, or this process's slab of it (distributed; u is then process 0's
      * global buffer for samples and transfers, NULL on the others) */
     double *s = c->dist ? afsim_dist_run_state(c->dist) : u;
-    c->event = EVENT_NONE;
-    c->since_check = 0;
-    afsim_pde_watch_reset(stepping(c));
-    keep_good(c, s, o.t0, *h);
     afsim_stats st;
     afsim_error e;
-    afsim_error_clear(&e);
-    afsim_status rc = c->dist ? afsim_integrate(afsim_dist_run_system(c->dist), s, &o,
-                                                afsim_dist_run_observer(c->dist, &ob), &st, h, &e)
-                              : afsim_integrate(afsim_pde_system(c->pde), u, &o, &ob, &st, h, &e);
+    afsim_status rc = run_segment(c, s, u, &o, &ob, &st, h, &e);
     add_stats(stats, &st, first);
     first = 0;
     double t_new;
@@ -569,65 +648,13 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
       c->n_coarsen++;
       c->t_last_coarsen = t_new;
     } else if ((rc == AFSIM_INTERRUPTED && c->event == EVENT_REFINE) || (rc == AFSIM_ERR_RUN && c->good_valid)) {
-      if (c->event != EVENT_REFINE) { /* the watchdog or the step control gave up: under-resolved */
-        c->neg_only = 0;
-        snprintf(c->event_why, sizeof c->event_why, "%.500s", e.msg);
-        c->event_dir = 1;
-        if (c->dim == 2) {
-          afsim_tail tl;
-          watch_tail(c, stepping(c), c->good, &tl);
-          c->event_dir = fmax(tl.tail[0][1], tl.tail[1][1]) > fmax(tl.tail[0][0], tl.tail[1][0]) ? 2 : 1;
-        }
-      }
-      int dir = c->event_dir;
-      if ((dir & 1) && c->nx >= c->nx_max) dir &= ~1;
-      if ((dir & 2) && c->ny >= c->ny_max) dir &= ~2;
-      if (!dir && c->dim == 2 && c->event_dir != 3) dir = (c->event_dir == 1 ? 2 : 1) & ((c->nx < c->nx_max) | (c->ny < c->ny_max) << 1);
+      int dir = refine_direction(c, &e);
       if (!dir && c->neg_only) {
-        /* only a value below -REFINE_NEG_TOL, on the finest grid, with the tails below
-         * refine_tol: a depleted field's time error, which no grid cures. Go on (from the last
-         * good state, so no sample is lost), record it (solver_A_min, solver_I_min), say so. */
-        c->neg_off = 1;
-        warn(c,
-             "%.500s on the finest grid (domain.N_max) with the spectral tails below domain.refine_tol: "
-             "not refining for negative values from here on (lower time.rtol to reduce them)",
-             c->event_why);
-        memcpy(s, c->good, step_len(c) * sizeof(double));
-        *h = c->h_good;
-        t_new = c->t_good;
-        o.t0 = t_new;
-        o.sample_at_start = 0;
-        o.first_sample_index = c->res->samples - 1;
-        o.step_index0 = llround(t_new / o.dt);
-        o.use_sample_origin = 1;
-        o.sample_origin = origin;
-        if (!(t_new < o.T)) return AFSIM_OK;
+        ignore_negative(c, s, &o, h, origin);
+        if (!(o.t0 < o.T)) return AFSIM_OK;
         continue;
       }
-      if (!dir) {
-        const char *fixed_note = c->stepper->embedded_order > 0 ? "" : ", lower time.dt";
-        double xw, yw, width;
-        int field;
-        if (c->dist) afsim_dist_run_gather_from(c->dist, s, u); /* process 0 looks at the whole state */
-        if (c->pde) steepest(c, c->pde, u, &xw, &yw, &width, &field);
-        else xw = yw = width = 0, field = 0;
-        double dx = (c->dim == 2 ? c->cfg->domain.Lx : c->cfg->domain.L) / c->nx;
-        c->nmax_stop = 1;
-        if (c->dim == 2)
-          return afsim_error_set(err, AFSIM_ERR_RUN,
-                                 "not resolved on the finest grid Nx x Ny = %d x %d (domain.N_max): %s; the steepest "
-                                 "structure (%s) is at (x, y) = (%.6g, %.6g), %.3g wide (%.2g grid spacings); cure: "
-                                 "raise domain.N_max (e.g. %d)%s or see docs/numerics.md (finite-time collapse)",
-                                 c->nx, c->ny, c->event_why, field ? "I" : "A", xw, yw, width, width / dx,
-                                 2 * (c->nx > c->ny ? c->nx : c->ny), fixed_note);
-        return afsim_error_set(err, AFSIM_ERR_RUN,
-                               "not resolved on the finest grid N = %d (domain.N_max): %s; the steepest structure (%s) "
-                               "is at x = %.6g, %.3g wide (%.2g grid spacings); cure: raise domain.N_max (e.g. %d)"
-                               "%sor see docs/numerics.md (finite-time collapse)",
-                               c->nx, c->event_why, field ? "I" : "A", xw, width, width / dx, 2 * c->nx,
-                               *fixed_note ? ", lower time.dt (a fixed step that is stable on a coarse grid "
-                                             "need not be on a fine one), " : " ");
-      }
+      if (!dir) return not_resolved(c, s, u, err);
       if (dir & 1) nx *= 2;
       if (dir & 2) ny *= 2;
       src = c->good;
@@ -642,14 +669,8 @@ static afsim_status integrate_refining(run_ctx *c, double *u, const afsim_driver
     }
     afsim_status src_rc = switch_grid(c, src, nx, ny, t_new, u, err);
     if (src_rc != AFSIM_OK) return src_rc;
-    o.t0 = t_new;
     /* a coarsening at a sample time: that sample is taken first thing on the new grid */
-    int at_sample = c->event == EVENT_COARSEN && c->event_sampling;
-    o.sample_at_start = at_sample;
-    o.first_sample_index = at_sample ? c->res->samples : c->res->samples - 1;
-    o.step_index0 = llround(t_new / o.dt);
-    o.use_sample_origin = 1;
-    o.sample_origin = origin;
+    restart_at(c, &o, t_new, c->event == EVENT_COARSEN && c->event_sampling, origin);
     if (!(t_new < o.T)) return AFSIM_OK;
   }
 }
