@@ -867,15 +867,290 @@ static afsim_status refine_worker(afsim_dist_run *dist, const afsim_config *cfg,
   return rc;
 }
 
-afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_in, afsim_run_result *res,
-                            afsim_error *err) {
-  afsim_run_opts opts0 = {0};
-  const afsim_run_opts *opts = opts_in ? opts_in : &opts0;
+/* The run's buffers on the finest grid (the first grid's pde is made): the state u, the
+ * samples, the last sample's state, the checkpoint and, refining, the transfers; freed by
+ * free_run. */
+static afsim_status alloc_buffers(run_ctx *c, double **u, afsim_error *err) {
+  const afsim_config *cfg = c->cfg;
+  c->nx_out = afsim_config_output_n(cfg, 0);
+  c->ny_out = c->dim == 2 ? afsim_config_output_n(cfg, 1) : 1;
+  c->np_out = (size_t)c->nx_out * (size_t)c->ny_out;
+  c->np_max = (size_t)c->nx_max * (size_t)c->ny_max;
+  c->len_max = 4 * (size_t)(c->nx_max / 2 + 1) * (size_t)c->ny_max;
+  afsim_status rc = afsim_pde_create(&c->pde, cfg, err);
+  if (rc != AFSIM_OK) return rc;
+  c->grids[c->ngrids++] = (grid_entry){c->pde, c->nx, c->ny};
+  c->np = afsim_pde_npoints(c->pde);
+  c->len = afsim_pde_state_len(c->pde);
+  if (c->dist && !c->refine) c->np_max = c->np_out = c->np, c->len_max = c->len; /* process 0 holds the whole grid */
+  *u = malloc(c->len_max * sizeof(double));
+  c->A = malloc(2 * c->np_max * sizeof(double));
+  c->u_last = malloc(c->len_max * sizeof(double));
+  c->ckbuf = malloc(c->len_max * sizeof(double));
+  c->last_index = -1;
+  c->nx_last = c->nx;
+  c->ny_last = c->ny;
+  if (c->refine) {
+    c->good = malloc(c->len_max * sizeof(double));
+    c->good_cap = c->len_max;
+    c->scratch = malloc(4 * c->np_max * sizeof(double));
+  }
+  if (c->np_out != c->np_max) c->Ao = malloc(2 * c->np_out * sizeof(double));
+  if (!*u || !c->A || !c->u_last || !c->ckbuf || (c->refine && (!c->good || !c->scratch)) ||
+      (c->np_out != c->np_max && !c->Ao))
+    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  c->Iv = c->A + c->np_max;
+  if (!c->Ao) c->Ao = c->A;
+  c->Io = c->Ao == c->A ? c->Iv : c->Ao + c->np_out;
+  return AFSIM_OK;
+}
+
+/* --resume: the file reopened, checked against cfg, its checkpoint in u, and the driver's
+ * options and step size h set to continue from it. */
+static afsim_status resume_file(run_ctx *c, afsim_driver_opts *d, double *h, double *u, afsim_error *err) {
+  const afsim_config *cfg = c->cfg;
+  const afsim_run_opts *opts = c->opts;
+  afsim_status rc;
+  afsim_config stored;
+  afsim_checkpoint ck = {0};
+  if (c->refine) read_record(c, opts->resume);
+  if ((rc = afsim_runfile_reopen(&c->rf, opts->resume, &stored, &ck, err)) != AFSIM_OK) return rc;
+  if ((rc = check_resume_compatible(&stored, cfg, err)) != AFSIM_OK) return rc;
+  if ((rc = afsim_preflight(cfg, opts->resume, ck.t, opts->force, NULL, err)) != AFSIM_OK) return rc;
+  if (ck.len != c->len_max && ck.len == c->len && c->refine) {
+    c->refine = 0; /* a file of a fixed-grid run (older afsim): continue on its grid */
+    c->len_max = c->len;
+  }
+  if (ck.len != c->len_max)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "--resume %s: checkpoint has %zu values, this grid needs %zu",
+                           opts->resume, ck.len, c->len_max);
+  ck.u = u;
+  if ((rc = afsim_runfile_reopen(&c->rf, opts->resume, &stored, &ck, err)) != AFSIM_OK) return rc;
+  if (c->refine && (rc = resume_grid(c, ck.t, err)) != AFSIM_OK) return rc;
+  d->t0 = ck.t;
+  d->step_index0 = ck.step_index;
+  d->first_sample_index = ck.sample_count - 1; /* the checkpoint is the state of this sample */
+  d->sample_at_start = 0;
+  *h = ck.h > 0 ? ck.h : cfg->time.dt;
+  c->res->samples = ck.sample_count;
+  if (!(cfg->time.T >= ck.t))
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "--resume: time.T = %g is before the file's last time %g",
+                           cfg->time.T, ck.t);
+  /* the file is changed in place: a full disk mid-write could damage what it holds, so
+   * the space is reserved first (--force: not, at the user's risk) */
+  if (!opts->force &&
+      (rc = afsim_runfile_reserve(c->rf, (long)floor((cfg->time.T - ck.t) / cfg->output.every + 1e-9), err)) !=
+          AFSIM_OK)
+    return rc;
+  return AFSIM_OK;
+}
+
+/* A new run file at path, with the axes of the output grid and the config text. */
+static afsim_status create_file(run_ctx *c, const char *path, afsim_error *err) {
+  const afsim_config *cfg = c->cfg;
+  afsim_status rc = AFSIM_OK;
+  char *ini = afsim_config_to_ini(cfg);
+  if (!ini) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  /* io.h wants the axes: x_i (row 0 of the pde's per-point x), and in 2D y_j (column 0 of its y) */
+  double *ycol = NULL;
+  const double *ypts = afsim_pde_y(c->pde);
+  if (ypts) {
+    int nx = afsim_spectral_n(afsim_pde_spectral(c->pde), 0), ny = afsim_spectral_n(afsim_pde_spectral(c->pde), 1);
+    if ((ycol = malloc((size_t)ny * sizeof(double))))
+      for (int j = 0; j < ny; j++) ycol[j] = ypts[(size_t)j * nx];
+  }
+  if (ypts && !ycol) rc = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  else if (c->nx_out == c->nx && c->ny_out == c->ny)
+    rc = afsim_runfile_create(&c->rf, path, cfg, ini, afsim_pde_x(c->pde), ycol, c->len_max, err);
+  else {
+    /* the output grid: every (N / output.N)-th point of the solver's */
+    double *xo = malloc((size_t)c->nx_out * sizeof(double));
+    if (!xo) rc = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+    else {
+      for (int i = 0; i < c->nx_out; i++) xo[i] = afsim_pde_x(c->pde)[(size_t)i * (c->nx / c->nx_out)];
+      for (int j = 0; ycol && j < c->ny_out; j++) ycol[j] = ycol[(size_t)j * (c->ny / c->ny_out)];
+      rc = afsim_runfile_create(&c->rf, path, cfg, ini, xo, ycol, c->len_max, err);
+    }
+    free(xo);
+  }
+  free(ycol);
+  free(ini);
+  return rc;
+}
+
+/* A fresh run: the initial condition in u and, unless --no-file, the new run file with disk
+ * space for every sample. */
+static afsim_status fresh_start(run_ctx *c, const char *path, double *u, afsim_error *err) {
+  const afsim_config *cfg = c->cfg;
+  afsim_status rc;
+  if ((rc = afsim_initial_condition(cfg, c->pde, u, err)) != AFSIM_OK) return rc;
+  if (c->opts->no_file) return AFSIM_OK;
+  if ((rc = create_file(c, path, err)) != AFSIM_OK) return rc;
+  /* disk space for every sample, so that a disk filled meanwhile cannot fail the run
+   * (--force: not reserved; a failed write then ends the run cleanly) */
+  if (!c->opts->force &&
+      (rc = afsim_runfile_reserve(c->rf, (long)floor(cfg->time.T / cfg->output.every + 1e-9) + 1, err)) != AFSIM_OK)
+    return rc;
+  return AFSIM_OK;
+}
+
+/* Everything before the time loop: the file opened (resumed or new), the initial state in u,
+ * the velocity buffers, a refining run's resolved initial grid, the Lyapunov twin. */
+static afsim_status prepare_run(run_ctx *c, afsim_driver_opts *d, double *h, double *u, afsim_error *err) {
+  const afsim_config *cfg = c->cfg;
+  const afsim_run_opts *opts = c->opts;
+  const char *path = opts->output ? opts->output : cfg->output.file;
+  afsim_status rc = opts->resume ? resume_file(c, d, h, u, err) : fresh_start(c, path, u, err);
+  if (rc != AFSIM_OK) return rc;
+  if (c->rf && afsim_runfile_stores_velocity(c->rf) &&
+      (!(c->vel = malloc((size_t)cfg->domain.dim * c->np_max * sizeof(double))) ||
+       !(c->velo = malloc((size_t)cfg->domain.dim * c->np_out * sizeof(double)))))
+    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  if (c->refine && !opts->resume) {
+    if (c->rf || opts->no_file) rc = resolve_initial(c, u, err);
+    if (rc == AFSIM_OK) rc = record_grid(c, d->t0, err);
+    if (rc != AFSIM_OK) return rc;
+  }
+  if (opts->lyapunov && (rc = start_twin(c, err)) != AFSIM_OK) return rc;
+  return AFSIM_OK;
+}
+
+/* The time loop: afsim_integrate, or integrate_refining for refine = auto, on one process or
+ * distributed; the final state gathered in u and the Lyapunov estimate taken. */
+static afsim_status integrate_run(run_ctx *c, afsim_driver_opts *d, double *h, double *u, afsim_error *run_err) {
+  afsim_dist_run *dist = c->dist;
+  afsim_run_result *res = c->res;
+  c->last_ckpt_wall = afsim_wall_time();
+  afsim_observer obs = {.ctx = c, .sample = on_sample, .progress = on_progress};
+  afsim_error_clear(run_err);
+  /* distributed: the other processes get the options, the grid (a refining run's initial
+   * data or checkpoint may be on a finer one) and the state */
+  afsim_status run_rc =
+      dist ? afsim_dist_run_start(dist, d, *h, u, c->nx, c->ny, res->samples, c->refine, run_err) : AFSIM_OK;
+  if (run_rc == AFSIM_OK)
+    run_rc = c->refine ? integrate_refining(c, u, d, &obs, &res->stats, h, run_err)
+                       : afsim_integrate(dist ? afsim_dist_run_system(dist) : afsim_pde_system(c->pde),
+                                         dist ? afsim_dist_run_state(dist) : u, d,
+                                         dist ? afsim_dist_run_observer(dist, &obs) : &obs, &res->stats, h,
+                                         run_err);
+  if (dist) afsim_dist_run_gather(dist, u); /* the final state, for the checkpoint below */
+  if (c->twin) res->lyapunov = afsim_lyapunov_estimate(&c->lyap);
+  return run_rc;
+}
+
+/* The run's status text from the integration's result (failed: room for a failure's text,
+ * n chars). */
+static const char *run_status(const run_ctx *c, afsim_status run_rc, const afsim_error *run_err, char *failed,
+                              size_t n) {
+  const char *status = "complete";
+  if (run_rc == AFSIM_INTERRUPTED) {
+    status = "interrupted";
+  } else if (run_rc == AFSIM_ERR_RUN) {
+    if (c->nmax_stop) snprintf(failed, n, "failed: %s", run_err->msg); /* names its cure */
+    else snprintf(failed, n, "failed: %s; %s", run_err->msg, cure(c->cfg));
+    status = failed;
+  } else if (run_rc != AFSIM_OK) {
+    snprintf(failed, n, "failed: %s", run_err->msg);
+    status = failed;
+  }
+  return status;
+}
+
+/* The resolution summary, for the file and for callers without one (sweeps, Python). */
+static void summarize(const run_ctx *c) {
+  afsim_run_result *res = c->res;
+  res->I_min = c->I_min;
+  res->refined = c->refine;
+  if (c->refine) {
+    res->n_used_max[0] = c->nx_used;
+    res->n_used_max[1] = c->dim == 2 ? c->ny_used : 1;
+    res->refinements = c->n_refine;
+    res->coarsenings = c->n_coarsen;
+    res->solver_tail_max = c->watch_tail_max;
+    res->solver_A_min = c->watch_A_min;
+    res->solver_I_min = c->watch_I_min;
+  }
+}
+
+/* The file finished: the final checkpoint, the attributes, closed under its final name; a
+ * failed write replaces a successful run's result (run_rc, run_err). */
+static void finish_file(run_ctx *c, const char *status, afsim_status *run_rc, afsim_error *run_err) {
+  const afsim_run_opts *opts = c->opts;
+  /* the state of the last sample (a sample time, so a resumed run keeps the sampling
+   * grid), for an exact --resume; an interrupted run recomputes the part after it */
+  if (c->last_index >= 0) {
+    afsim_stats st = c->res->stats;
+    st.h_next = c->h_last;
+    afsim_error ck_err;
+    if (write_checkpoint(c, c->t_last, c->last_index, c->u_last, c->nx_last, c->ny_last, &st, &ck_err) != AFSIM_OK &&
+        opts->warning) {
+      char msg[AFSIM_MSG_LEN + 128];
+      snprintf(msg, sizeof msg, "final checkpoint not written (%.900s): --resume continues from an earlier one",
+               ck_err.msg);
+      opts->warning(opts->ctx, msg);
+    }
+  }
+  afsim_error close_err;
+  afsim_status crc = close_file(c, status, &close_err);
+  if (crc != AFSIM_OK && (*run_rc == AFSIM_OK || (*run_rc == AFSIM_ERR_IO && crc == AFSIM_ERR_IO))) {
+    /* a failed write: close's message says what the file holds now */
+    *run_rc = crc;
+    *run_err = close_err;
+  }
+}
+
+/* The kymograph figure of a run that produced a file (output.png or --png), unless it was
+ * interrupted; a failure to draw it fails an otherwise successful run. */
+static afsim_status draw_figure(const run_ctx *c, afsim_status rc, afsim_error *err) {
+  const afsim_run_result *res = c->res;
+  if (rc != AFSIM_INTERRUPTED && res->output[0]) {
+    const char *png = c->opts->png ? c->opts->png : c->cfg->output.png;
+    if (png && png[0]) {
+      afsim_error perr;
+      afsim_status prc = afsim_plot_kymograph(res->output, png, &perr);
+      if (prc != AFSIM_OK && rc == AFSIM_OK) {
+        rc = prc;
+        *err = perr;
+      }
+    }
+  }
+  return rc;
+}
+
+/* Everything the run holds: a file still open is discarded (never left half-written). */
+static void free_run(run_ctx *c, double *u) {
+  if (c->rf) afsim_runfile_discard(c->rf);
+  free_twin(c);
+  free(c->vel);
+  free(c->velo);
+  free(c->u_last);
+  free(c->A);
+  free(c->ckbuf);
+  free(c->good);
+  free(c->scratch);
+  if (c->Ao != c->A) free(c->Ao);
+  free(c->rec_t);
+  free(c->rec_nx);
+  free(c->rec_ny);
+  free(u);
+  for (int i = 0; i < c->ngrids; i++) afsim_pde_free(c->grids[i].pde);
+  if (!c->ngrids) afsim_pde_free(c->pde);
+}
+
+/* The result before the run: nothing sampled, status "not started". */
+static void reset_result(afsim_run_result *res) {
   memset(res, 0, sizeof *res);
   res->A_min = INFINITY;
   res->A_max = -INFINITY;
   res->lyapunov = NAN;
   snprintf(res->status, sizeof res->status, "not started");
+}
+
+afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_in, afsim_run_result *res,
+                            afsim_error *err) {
+  afsim_run_opts opts0 = {0};
+  const afsim_run_opts *opts = opts_in ? opts_in : &opts0;
+  reset_result(res);
   const afsim_stepper_type *stepper = afsim_stepper_lookup(cfg->time.scheme);
   if (!stepper) return afsim_error_set(err, AFSIM_ERR_INPUT, "time.scheme = '%s': unknown", cfg->time.scheme);
   /* everything checkable is checked before any file is touched (a resumed run: below,
@@ -897,151 +1172,20 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
 
   run_ctx c = {.cfg = cfg, .opts = opts, .res = res, .stepper = stepper, .dist = dist, .refine = refine};
   refine_start(&c);
-  c.nx_out = afsim_config_output_n(cfg, 0);
-  c.ny_out = c.dim == 2 ? afsim_config_output_n(cfg, 1) : 1;
-  c.np_out = (size_t)c.nx_out * (size_t)c.ny_out;
-  c.np_max = (size_t)c.nx_max * (size_t)c.ny_max;
-  c.len_max = 4 * (size_t)(c.nx_max / 2 + 1) * (size_t)c.ny_max;
-  afsim_status rc = afsim_pde_create(&c.pde, cfg, err);
-  if (rc != AFSIM_OK) {
+  double *u = NULL;
+  afsim_status rc = alloc_buffers(&c, &u, err);
+  if (rc != AFSIM_OK && !c.ngrids) { /* no pde made: nothing else allocated */
     afsim_dist_run_finish(dist, rc, err, res);
     return rc;
   }
-  c.grids[c.ngrids++] = (grid_entry){c.pde, c.nx, c.ny};
-  c.np = afsim_pde_npoints(c.pde);
-  c.len = afsim_pde_state_len(c.pde);
-  if (dist && !c.refine) c.np_max = c.np_out = c.np, c.len_max = c.len; /* process 0 holds the whole grid */
-  double *u = malloc(c.len_max * sizeof(double));
-  c.A = malloc(2 * c.np_max * sizeof(double));
-  c.u_last = malloc(c.len_max * sizeof(double));
-  c.ckbuf = malloc(c.len_max * sizeof(double));
-  c.last_index = -1;
-  c.nx_last = c.nx;
-  c.ny_last = c.ny;
-  if (c.refine) {
-    c.good = malloc(c.len_max * sizeof(double));
-    c.good_cap = c.len_max;
-    c.scratch = malloc(4 * c.np_max * sizeof(double));
-  }
-  if (c.np_out != c.np_max) c.Ao = malloc(2 * c.np_out * sizeof(double));
-  if (!u || !c.A || !c.u_last || !c.ckbuf || (c.refine && (!c.good || !c.scratch)) ||
-      (c.np_out != c.np_max && !c.Ao)) {
-    rc = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-    goto out;
-  }
-  c.Iv = c.A + c.np_max;
-  if (!c.Ao) c.Ao = c.A;
-  c.Io = c.Ao == c.A ? c.Iv : c.Ao + c.np_out;
-
+  if (rc != AFSIM_OK) goto out;
   afsim_driver_opts d = {.stepper = stepper, .t0 = 0, .T = cfg->time.T, .dt = cfg->time.dt,
                          .every = cfg->output.every, .first_sample_index = 0, .sample_at_start = 1,
                          .rtol = cfg->time.rtol, .atol = cfg->time.atol, .stop = opts->stop};
   double h = cfg->time.dt;
-  const char *path = opts->output ? opts->output : cfg->output.file;
-  if (opts->resume) {
-    afsim_config stored;
-    afsim_checkpoint ck = {0};
-    if (c.refine) read_record(&c, opts->resume);
-    if ((rc = afsim_runfile_reopen(&c.rf, opts->resume, &stored, &ck, err)) != AFSIM_OK) goto out;
-    if ((rc = check_resume_compatible(&stored, cfg, err)) != AFSIM_OK) goto out;
-    if ((rc = afsim_preflight(cfg, opts->resume, ck.t, opts->force, NULL, err)) != AFSIM_OK) goto out;
-    if (ck.len != c.len_max && ck.len == c.len && c.refine) {
-      c.refine = 0; /* a file of a fixed-grid run (older afsim): continue on its grid */
-      c.len_max = c.len;
-    }
-    if (ck.len != c.len_max) {
-      rc = afsim_error_set(err, AFSIM_ERR_INPUT, "--resume %s: checkpoint has %zu values, this grid needs %zu",
-                           opts->resume, ck.len, c.len_max);
-      goto out;
-    }
-    ck.u = u;
-    if ((rc = afsim_runfile_reopen(&c.rf, opts->resume, &stored, &ck, err)) != AFSIM_OK) goto out;
-    if (c.refine && (rc = resume_grid(&c, ck.t, err)) != AFSIM_OK) goto out;
-    d.t0 = ck.t;
-    d.step_index0 = ck.step_index;
-    d.first_sample_index = ck.sample_count - 1; /* the checkpoint is the state of this sample */
-    d.sample_at_start = 0;
-    h = ck.h > 0 ? ck.h : cfg->time.dt;
-    res->samples = ck.sample_count;
-    if (!(cfg->time.T >= ck.t)) {
-      rc = afsim_error_set(err, AFSIM_ERR_INPUT, "--resume: time.T = %g is before the file's last time %g",
-                           cfg->time.T, ck.t);
-      goto out;
-    }
-    /* the file is changed in place: a full disk mid-write could damage what it holds, so
-     * the space is reserved first (--force: not, at the user's risk) */
-    if (!opts->force &&
-        (rc = afsim_runfile_reserve(c.rf, (long)floor((cfg->time.T - ck.t) / cfg->output.every + 1e-9), err)) !=
-            AFSIM_OK)
-      goto out;
-  } else {
-    if ((rc = afsim_initial_condition(cfg, c.pde, u, err)) != AFSIM_OK) goto out;
-    if (!opts->no_file) {
-      char *ini = afsim_config_to_ini(cfg);
-      if (!ini) {
-        rc = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-        goto out;
-      }
-      /* io.h wants the axes: x_i (row 0 of the pde's per-point x), and in 2D y_j (column 0 of its y) */
-      double *ycol = NULL;
-      const double *ypts = afsim_pde_y(c.pde);
-      if (ypts) {
-        int nx = afsim_spectral_n(afsim_pde_spectral(c.pde), 0), ny = afsim_spectral_n(afsim_pde_spectral(c.pde), 1);
-        if ((ycol = malloc((size_t)ny * sizeof(double))))
-          for (int j = 0; j < ny; j++) ycol[j] = ypts[(size_t)j * nx];
-      }
-      if (ypts && !ycol) rc = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-      else if (c.nx_out == c.nx && c.ny_out == c.ny)
-        rc = afsim_runfile_create(&c.rf, path, cfg, ini, afsim_pde_x(c.pde), ycol, c.len_max, err);
-      else {
-        /* the output grid: every (N / output.N)-th point of the solver's */
-        double *xo = malloc((size_t)c.nx_out * sizeof(double));
-        if (!xo) rc = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-        else {
-          for (int i = 0; i < c.nx_out; i++) xo[i] = afsim_pde_x(c.pde)[(size_t)i * (c.nx / c.nx_out)];
-          for (int j = 0; ycol && j < c.ny_out; j++) ycol[j] = ycol[(size_t)j * (c.ny / c.ny_out)];
-          rc = afsim_runfile_create(&c.rf, path, cfg, ini, xo, ycol, c.len_max, err);
-        }
-        free(xo);
-      }
-      free(ycol);
-      free(ini);
-      if (rc != AFSIM_OK) goto out;
-      /* disk space for every sample, so that a disk filled meanwhile cannot fail the run
-       * (--force: not reserved; a failed write then ends the run cleanly) */
-      if (!opts->force &&
-          (rc = afsim_runfile_reserve(c.rf, (long)floor(cfg->time.T / cfg->output.every + 1e-9) + 1, err)) != AFSIM_OK)
-        goto out;
-    }
-  }
-  if (c.rf && afsim_runfile_stores_velocity(c.rf) &&
-      (!(c.vel = malloc((size_t)cfg->domain.dim * c.np_max * sizeof(double))) ||
-       !(c.velo = malloc((size_t)cfg->domain.dim * c.np_out * sizeof(double))))) {
-    rc = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-    goto out;
-  }
-  if (c.refine && !opts->resume) {
-    if (c.rf || opts->no_file) rc = resolve_initial(&c, u, err);
-    if (rc == AFSIM_OK) rc = record_grid(&c, d.t0, err);
-    if (rc != AFSIM_OK) goto out;
-  }
-  if (opts->lyapunov && (rc = start_twin(&c, err)) != AFSIM_OK) goto out;
-  c.last_ckpt_wall = afsim_wall_time();
-  afsim_observer obs = {.ctx = &c, .sample = on_sample, .progress = on_progress};
+  if ((rc = prepare_run(&c, &d, &h, u, err)) != AFSIM_OK) goto out;
   afsim_error run_err;
-  afsim_error_clear(&run_err);
-  /* distributed: the other processes get the options, the grid (a refining run's initial
-   * data or checkpoint may be on a finer one) and the state */
-  afsim_status run_rc =
-      dist ? afsim_dist_run_start(dist, &d, h, u, c.nx, c.ny, res->samples, c.refine, &run_err) : AFSIM_OK;
-  if (run_rc == AFSIM_OK)
-    run_rc = c.refine ? integrate_refining(&c, u, &d, &obs, &res->stats, &h, &run_err)
-                      : afsim_integrate(dist ? afsim_dist_run_system(dist) : afsim_pde_system(c.pde),
-                                        dist ? afsim_dist_run_state(dist) : u, &d,
-                                        dist ? afsim_dist_run_observer(dist, &obs) : &obs, &res->stats, &h,
-                                        &run_err);
-  if (dist) afsim_dist_run_gather(dist, u); /* the final state, for the checkpoint below */
-  if (c.twin) res->lyapunov = afsim_lyapunov_estimate(&c.lyap);
+  afsim_status run_rc = integrate_run(&c, &d, &h, u, &run_err);
   if (run_rc == AFSIM_ERR_INPUT && c.rf) {
     /* bad input found only now: the file goes back to what it was (a new one is removed) */
     afsim_runfile_discard(c.rf);
@@ -1051,85 +1195,17 @@ afsim_status afsim_simulate(const afsim_config *cfg, const afsim_run_opts *opts_
     rc = run_rc;
     goto out;
   }
-  const char *status = "complete";
   char failed[AFSIM_STATUS_LEN - 16];
-  if (run_rc == AFSIM_INTERRUPTED) {
-    status = "interrupted";
-  } else if (run_rc == AFSIM_ERR_RUN) {
-    if (c.nmax_stop) snprintf(failed, sizeof failed, "failed: %s", run_err.msg); /* names its cure */
-    else snprintf(failed, sizeof failed, "failed: %s; %s", run_err.msg, cure(cfg));
-    status = failed;
-  } else if (run_rc != AFSIM_OK) {
-    snprintf(failed, sizeof failed, "failed: %s", run_err.msg);
-    status = failed;
-  }
+  const char *status = run_status(&c, run_rc, &run_err, failed, sizeof failed);
   snprintf(res->status, sizeof res->status, "%s", status);
-  /* the resolution summary, for the file and for callers without one (sweeps, Python) */
-  res->I_min = c.I_min;
-  res->refined = c.refine;
-  if (c.refine) {
-    res->n_used_max[0] = c.nx_used;
-    res->n_used_max[1] = c.dim == 2 ? c.ny_used : 1;
-    res->refinements = c.n_refine;
-    res->coarsenings = c.n_coarsen;
-    res->solver_tail_max = c.watch_tail_max;
-    res->solver_A_min = c.watch_A_min;
-    res->solver_I_min = c.watch_I_min;
-  }
-  if (c.rf) {
-    /* the state of the last sample (a sample time, so a resumed run keeps the sampling
-     * grid), for an exact --resume; an interrupted run recomputes the part after it */
-    if (c.last_index >= 0) {
-      afsim_stats st = res->stats;
-      st.h_next = c.h_last;
-      afsim_error ck_err;
-      if (write_checkpoint(&c, c.t_last, c.last_index, c.u_last, c.nx_last, c.ny_last, &st, &ck_err) != AFSIM_OK &&
-          opts->warning) {
-        char msg[AFSIM_MSG_LEN + 128];
-        snprintf(msg, sizeof msg, "final checkpoint not written (%.900s): --resume continues from an earlier one",
-                 ck_err.msg);
-        opts->warning(opts->ctx, msg);
-      }
-    }
-    afsim_error close_err;
-    afsim_status crc = close_file(&c, status, &close_err);
-    if (crc != AFSIM_OK && (run_rc == AFSIM_OK || (run_rc == AFSIM_ERR_IO && crc == AFSIM_ERR_IO))) {
-      /* a failed write: close's message says what the file holds now */
-      run_rc = crc;
-      run_err = close_err;
-    }
-  }
+  summarize(&c);
+  if (c.rf) finish_file(&c, status, &run_rc, &run_err);
   rc = run_rc;
   if (rc == AFSIM_ERR_RUN) afsim_error_set(err, rc, "%s", status + strlen("failed: "));
   else if (rc != AFSIM_OK) *err = run_err;
-  if (rc != AFSIM_INTERRUPTED && res->output[0]) {
-    const char *png = opts->png ? opts->png : cfg->output.png;
-    if (png && png[0]) {
-      afsim_error perr;
-      afsim_status prc = afsim_plot_kymograph(res->output, png, &perr);
-      if (prc != AFSIM_OK && rc == AFSIM_OK) {
-        rc = prc;
-        *err = perr;
-      }
-    }
-  }
+  rc = draw_figure(&c, rc, err);
 out:
   afsim_dist_run_finish(dist, rc, err, res); /* the other processes' result */
-  if (c.rf) afsim_runfile_discard(c.rf);
-  free_twin(&c);
-  free(c.vel);
-  free(c.velo);
-  free(c.u_last);
-  free(c.A);
-  free(c.ckbuf);
-  free(c.good);
-  free(c.scratch);
-  if (c.Ao != c.A) free(c.Ao);
-  free(c.rec_t);
-  free(c.rec_nx);
-  free(c.rec_ny);
-  free(u);
-  for (int i = 0; i < c.ngrids; i++) afsim_pde_free(c.grids[i].pde);
-  if (!c.ngrids) afsim_pde_free(c.pde);
+  free_run(&c, u);
   return rc;
 }
