@@ -103,8 +103,9 @@ static afsim_status axis_add(afsim_sweep_axis *axis, const char *spec, char *tex
   return AFSIM_OK;
 }
 
-afsim_status afsim_sweep_axis_parse(const char *spec, afsim_sweep_axis *axis, afsim_error *err) {
-  memset(axis, 0, sizeof *axis);
+/* Read KEY (before '=' or ':') of a --vary spec into axis; *sep gets the separator, *list_form whether it is '='. */
+static afsim_status axis_parse_key(const char *spec, afsim_sweep_axis *axis, const char **sep_out, int *list_form_out,
+                                   afsim_error *err) {
   const char *eq = strchr(spec, '='), *colon = strchr(spec, ':');
   int list_form = eq && (!colon || eq < colon);
   const char *sep = list_form ? eq : colon;
@@ -124,40 +125,50 @@ afsim_status afsim_sweep_axis_parse(const char *spec, afsim_sweep_axis *axis, af
   axis->key = k;
   snprintf(axis->name, sizeof axis->name, "%s.%s", info->section, info->name);
   axis->numeric = key_is_numeric(k);
+  *sep_out = sep;
+  *list_form_out = list_form;
+  return AFSIM_OK;
+}
+
+/* Add text (owned) as the next value; on failure free the axis. */
+static afsim_status axis_add_or_free(afsim_sweep_axis *axis, const char *spec, char *text, afsim_error *err) {
+  afsim_status st = axis_add(axis, spec, text, err);
+  if (st != AFSIM_OK) afsim_sweep_axis_free(axis);
+  return st;
+}
+
+/* Fill axis from the list form KEY=v1,v2,... (rest: the text after '='). */
+static afsim_status axis_parse_list(const char *spec, const char *rest, afsim_sweep_axis *axis, afsim_error *err) {
   afsim_status st;
-  const char *rest = sep + 1;
-
-  if (list_form) {
-    size_t n = 1;
-    for (const char *p = rest; *p; p++) n += *p == ',';
-    const char *q = rest;
-    while (isspace((unsigned char)*q)) q++;
-    if (!*q) return afsim_error_set(err, AFSIM_ERR_INPUT, "--vary %s: the list of values is empty", spec);
-    if ((st = axis_alloc(axis, n, err)) != AFSIM_OK) return st;
-    const char *p = rest;
-    for (size_t i = 0; i < n; i++) {
-      const char *end = strchr(p, ',');
-      size_t len = end ? (size_t)(end - p) : strlen(p);
-      char *text = trimmed_copy(p, len);
-      if (!text) {
-        afsim_sweep_axis_free(axis);
-        return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-      }
-      if (!text[0]) {
-        free(text);
-        afsim_sweep_axis_free(axis);
-        return afsim_error_set(err, AFSIM_ERR_INPUT, "--vary %s: value %zu of the list is empty", spec, i + 1);
-      }
-      if ((st = axis_add(axis, spec, text, err)) != AFSIM_OK) {
-        afsim_sweep_axis_free(axis);
-        return st;
-      }
-      p = end ? end + 1 : p + len;
+  size_t n = 1;
+  for (const char *p = rest; *p; p++) n += *p == ',';
+  const char *q = rest;
+  while (isspace((unsigned char)*q)) q++;
+  if (!*q) return afsim_error_set(err, AFSIM_ERR_INPUT, "--vary %s: the list of values is empty", spec);
+  if ((st = axis_alloc(axis, n, err)) != AFSIM_OK) return st;
+  const char *p = rest;
+  for (size_t i = 0; i < n; i++) {
+    const char *end = strchr(p, ',');
+    size_t len = end ? (size_t)(end - p) : strlen(p);
+    char *text = trimmed_copy(p, len);
+    if (!text) {
+      afsim_sweep_axis_free(axis);
+      return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
     }
-    return AFSIM_OK;
+    if (!text[0]) {
+      free(text);
+      afsim_sweep_axis_free(axis);
+      return afsim_error_set(err, AFSIM_ERR_INPUT, "--vary %s: value %zu of the list is empty", spec, i + 1);
+    }
+    if ((st = axis_add_or_free(axis, spec, text, err)) != AFSIM_OK) return st;
+    p = end ? end + 1 : p + len;
   }
+  return AFSIM_OK;
+}
 
-  /* KEY:start:stop:count */
+/* Read start:stop:count of the range form (rest: the text after KEY:) and check them. */
+static afsim_status axis_range_bounds(const char *spec, const char *rest, const afsim_sweep_axis *axis, double *start_out,
+                                      double *stop_out, long *count_out, afsim_error *err) {
   if (!axis->numeric)
     return afsim_error_set(err, AFSIM_ERR_INPUT,
                            "--vary %s: %s is not a number key: list its values (%s=v1,v2,...)", spec, axis->name,
@@ -182,12 +193,24 @@ afsim_status afsim_sweep_axis_parse(const char *spec, afsim_sweep_axis *axis, af
   if (count == 1 && start != stop)
     return afsim_error_set(err, AFSIM_ERR_INPUT, "--vary %s: count 1 needs start = stop (or write %s=VALUE)", spec,
                            axis->name);
+  *start_out = start;
+  *stop_out = stop;
+  *count_out = count;
+  return AFSIM_OK;
+}
+
+/* Fill axis from the range form KEY:start:stop:count (rest: the text after ':'). */
+static afsim_status axis_parse_range(const char *spec, const char *rest, afsim_sweep_axis *axis, afsim_error *err) {
+  afsim_status st;
+  double start = 0, stop = 0;
+  long count = 0;
+  if ((st = axis_range_bounds(spec, rest, axis, &start, &stop, &count, err)) != AFSIM_OK) return st;
   if ((st = axis_alloc(axis, (size_t)count, err)) != AFSIM_OK) return st;
   for (long i = 0; i < count; i++) {
     /* start + (stop - start) i / (count - 1): both ends exact */
     double v = count == 1 ? start : i == count - 1 ? stop : start + (stop - start) * (double)i / (double)(count - 1);
     char buf[64];
-    if (key_is_integer(k)) {
+    if (key_is_integer(axis->key)) {
       double r = nearbyint(v);
       if (fabs(v - r) > 1e-9 * fmax(1, fabs(v))) {
         afsim_sweep_axis_free(axis);
@@ -204,12 +227,20 @@ afsim_status afsim_sweep_axis_parse(const char *spec, afsim_sweep_axis *axis, af
       afsim_sweep_axis_free(axis);
       return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
     }
-    if ((st = axis_add(axis, spec, text, err)) != AFSIM_OK) {
-      afsim_sweep_axis_free(axis);
-      return st;
-    }
+    if ((st = axis_add_or_free(axis, spec, text, err)) != AFSIM_OK) return st;
   }
   return AFSIM_OK;
+}
+
+afsim_status afsim_sweep_axis_parse(const char *spec, afsim_sweep_axis *axis, afsim_error *err) {
+  memset(axis, 0, sizeof *axis);
+  const char *sep = NULL;
+  int list_form = 0;
+  afsim_status st = axis_parse_key(spec, axis, &sep, &list_form, err);
+  if (st != AFSIM_OK) return st;
+  if (list_form) return axis_parse_list(spec, sep + 1, axis, err);
+  /* KEY:start:stop:count */
+  return axis_parse_range(spec, sep + 1, axis, err);
 }
 
 /* ---- analyses: the measures of afsim/measures.h ---- */
