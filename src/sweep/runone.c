@@ -108,11 +108,8 @@ static afsim_status analyse(const afsim_sweep_plan *plan, const afsim_config *cf
   return st;
 }
 
-afsim_status afsim_sweep_run_one(const afsim_sweep_plan *plan, size_t run, const char *keep_dir,
-                                 volatile sig_atomic_t *stop, afsim_sweep_record *rec, afsim_error *err) {
-  /* the run is single-threaded in the calling thread, so that thread's CPU time is its cost
-   * (with fftw.threads > 1 in 2D the other threads are not counted) */
-  double t_start = afsim_wall_time(), cpu_start = thread_cpu_time();
+/* Clear rec for run and fill its run-number and axis-value columns. */
+static void record_start(const afsim_sweep_plan *plan, size_t run, afsim_sweep_record *rec) {
   memset(rec, 0, sizeof *rec);
   rec->run = run;
   for (size_t i = 0; i < AFSIM_SWEEP_MAX_COLS; i++) rec->values[i] = NAN;
@@ -121,6 +118,72 @@ afsim_status afsim_sweep_run_one(const afsim_sweep_plan *plan, size_t run, const
   afsim_sweep_run_coords(plan, run, idx, &s);
   rec->values[0] = (double)run;
   for (size_t a = 0; a < plan->naxes; a++) rec->values[1 + a] = plan->axes[a].values[idx[a]];
+}
+
+/* Size col for the analysis window [t0, T] of cfg (at most o->max_rows rows) and allocate its kymograph. */
+static afsim_status collector_setup(const afsim_config *cfg, const afsim_sweep_analysis_opts *o, double t0,
+                                    size_t run, collector *col, afsim_error *err) {
+  double T = cfg->time.T, every = cfg->output.every;
+  long k0 = (long)ceil(t0 / every - 1e-9), k1 = (long)floor(T / every + 1e-9);
+  long n = k1 >= k0 ? k1 - k0 + 1 : 0;
+  col->k0 = k0;
+  col->stride = (n + o->max_rows - 1) / o->max_rows;
+  if (col->stride < 1) col->stride = 1;
+  col->rows = n > 0 ? (n - 1) / col->stride + 1 : 0;
+  if (cfg->domain.dim == 2) {
+    /* the horizontal section at output.section_y, as the 2D kymographs */
+    size_t row;
+    afsim_error e;
+    /* the samples are on the output grid (output.Nx, Ny) */
+    if (afsim_nearest_site((size_t)afsim_config_output_n(cfg, 1), cfg->domain.Ly, cfg->output.section_y, &row, &e) !=
+        AFSIM_OK)
+      row = 0;
+    col->np = (size_t)afsim_config_output_n(cfg, 0);
+    col->row_offset = row * col->np;
+  } else {
+    col->np = (size_t)afsim_config_output_n(cfg, 0);
+  }
+  col->kymo = malloc((size_t)col->rows * col->np * sizeof(double) + 1);
+  if (!col->kymo) return afsim_error_set(err, AFSIM_ERR_NOMEM, "run %zu: out of memory for the kymograph", run);
+  return AFSIM_OK;
+}
+
+/* The status, message and run statistics of a finished simulation into rec. */
+static void record_outcome(const afsim_sweep_plan *plan, afsim_status st, const afsim_run_result *res,
+                           const afsim_error *e, afsim_sweep_record *rec) {
+  rec->status = st;
+  snprintf(rec->message, sizeof rec->message, "%s", st == AFSIM_OK ? "complete" : res->status);
+  if (st != AFSIM_OK && strncmp(rec->message, "failed", 6) != 0)
+    snprintf(rec->message, sizeof rec->message, "failed: %s", e->msg);
+  row_writer w = {plan, rec};
+  for (size_t i = 0; i < afsim_run_stat_count(); i++) /* the run's own wall_s is not the row's (below) */
+    if (!afsim_run_stat_at(i)->wall) put(&w, afsim_run_stat_at(i)->name, afsim_run_stat_at(i)->get(res));
+}
+
+/* The Lyapunov exponent and the window analyses of a completed run into rec; only running out of memory is an error. */
+static afsim_status record_analyses(const afsim_sweep_plan *plan, const afsim_config *cfg, const collector *col,
+                                    int need_kymo, const afsim_run_result *res, size_t run, afsim_sweep_record *rec,
+                                    afsim_error *err) {
+  row_writer w = {plan, rec};
+  if (plan->analyses & AFSIM_SWEEP_LYAPUNOV) put(&w, "lyapunov", res->lyapunov);
+  if (!need_kymo) return AFSIM_OK;
+  afsim_error e;
+  afsim_status ast = analyse(plan, cfg, col, res->lyapunov, &w, &e);
+  if (ast == AFSIM_ERR_NOMEM) return afsim_error_set(err, ast, "run %zu: %s", run, e.msg);
+  if (ast != AFSIM_OK) {
+    /* the simulation ran; an analysis refused its kymograph: the run counts as failed */
+    rec->status = AFSIM_ERR_RUN;
+    snprintf(rec->message, sizeof rec->message, "failed: analysis %s", e.msg);
+  }
+  return AFSIM_OK;
+}
+
+afsim_status afsim_sweep_run_one(const afsim_sweep_plan *plan, size_t run, const char *keep_dir,
+                                 volatile sig_atomic_t *stop, afsim_sweep_record *rec, afsim_error *err) {
+  /* the run is single-threaded in the calling thread, so that thread's CPU time is its cost
+   * (with fftw.threads > 1 in 2D the other threads are not counted) */
+  double t_start = afsim_wall_time(), cpu_start = thread_cpu_time();
+  record_start(plan, run, rec);
 
   afsim_config cfg;
   afsim_error e;
@@ -135,31 +198,10 @@ afsim_status afsim_sweep_run_one(const afsim_sweep_plan *plan, size_t run, const
 
   const afsim_sweep_analysis_opts *o = &plan->aopts;
   int need_kymo = afsim_measures_need_kymograph(plan->analyses);
-  double T = cfg.time.T, every = cfg.output.every;
-  double t0 = isnan(o->transient) ? 0.5 * T : o->transient;
-  collector col = {.every = every, .stride = 1};
-  if (need_kymo) {
-    long k0 = (long)ceil(t0 / every - 1e-9), k1 = (long)floor(T / every + 1e-9);
-    long n = k1 >= k0 ? k1 - k0 + 1 : 0;
-    col.k0 = k0;
-    col.stride = (n + o->max_rows - 1) / o->max_rows;
-    if (col.stride < 1) col.stride = 1;
-    col.rows = n > 0 ? (n - 1) / col.stride + 1 : 0;
-    if (cfg.domain.dim == 2) {
-      /* the horizontal section at output.section_y, as the 2D kymographs */
-      size_t row;
-      /* the samples are on the output grid (output.Nx, Ny) */
-      if (afsim_nearest_site((size_t)afsim_config_output_n(&cfg, 1), cfg.domain.Ly, cfg.output.section_y, &row, &e) !=
-          AFSIM_OK)
-        row = 0;
-      col.np = (size_t)afsim_config_output_n(&cfg, 0);
-      col.row_offset = row * col.np;
-    } else {
-      col.np = (size_t)afsim_config_output_n(&cfg, 0);
-    }
-    col.kymo = malloc((size_t)col.rows * col.np * sizeof(double) + 1);
-    if (!col.kymo) return afsim_error_set(err, AFSIM_ERR_NOMEM, "run %zu: out of memory for the kymograph", run);
-  }
+  double t0 = isnan(o->transient) ? 0.5 * cfg.time.T : o->transient;
+  collector col = {.every = cfg.output.every, .stride = 1};
+  afsim_status st;
+  if (need_kymo && (st = collector_setup(&cfg, o, t0, run, &col, err)) != AFSIM_OK) return st;
 
   char path[AFSIM_PATH_LEN + 32];
   afsim_run_opts ro = {.no_file = keep_dir == NULL, .png = "", .stop = stop};
@@ -176,37 +218,15 @@ afsim_status afsim_sweep_run_one(const afsim_sweep_plan *plan, size_t run, const
     ro.sample_ctx = &col;
   }
   afsim_run_result res;
-  afsim_status st = afsim_simulate(&cfg, &ro, &res, &e);
-  if (st == AFSIM_INTERRUPTED) {
+  st = afsim_simulate(&cfg, &ro, &res, &e);
+  if (st == AFSIM_INTERRUPTED || st == AFSIM_ERR_IO || st == AFSIM_ERR_NOMEM) {
     free(col.kymo);
-    return AFSIM_INTERRUPTED;
+    return st == AFSIM_INTERRUPTED ? st : afsim_error_set(err, st, "run %zu: %s", run, e.msg);
   }
-  if (st == AFSIM_ERR_IO || st == AFSIM_ERR_NOMEM) {
+  record_outcome(plan, st, &res, &e, rec);
+  if (st == AFSIM_OK && (st = record_analyses(plan, &cfg, &col, need_kymo, &res, run, rec, err)) != AFSIM_OK) {
     free(col.kymo);
-    return afsim_error_set(err, st, "run %zu: %s", run, e.msg);
-  }
-  rec->status = st;
-  snprintf(rec->message, sizeof rec->message, "%s", st == AFSIM_OK ? "complete" : res.status);
-  if (st != AFSIM_OK && strncmp(rec->message, "failed", 6) != 0)
-    snprintf(rec->message, sizeof rec->message, "failed: %s", e.msg);
-
-  row_writer w = {plan, rec};
-  for (size_t i = 0; i < afsim_run_stat_count(); i++) /* the run's own wall_s is not the row's (below) */
-    if (!afsim_run_stat_at(i)->wall) put(&w, afsim_run_stat_at(i)->name, afsim_run_stat_at(i)->get(&res));
-  if (st == AFSIM_OK) {
-    if (plan->analyses & AFSIM_SWEEP_LYAPUNOV) put(&w, "lyapunov", res.lyapunov);
-    if (need_kymo) {
-      afsim_status ast = analyse(plan, &cfg, &col, res.lyapunov, &w, &e);
-      if (ast == AFSIM_ERR_NOMEM) {
-        free(col.kymo);
-        return afsim_error_set(err, ast, "run %zu: %s", run, e.msg);
-      }
-      if (ast != AFSIM_OK) {
-        /* the simulation ran; an analysis refused its kymograph: the run counts as failed */
-        rec->status = AFSIM_ERR_RUN;
-        snprintf(rec->message, sizeof rec->message, "failed: analysis %s", e.msg);
-      }
-    }
+    return st;
   }
   free(col.kymo);
   rec->values[plan->col_status] = rec->status;
