@@ -66,34 +66,139 @@ afsim_status afsim_sweep_plot_check(const afsim_sweep_plan *plan, const char *co
   return AFSIM_OK;
 }
 
-/* A scalar against the x axis: one curve per combination of the other axes. */
-static afsim_status plot_curves(const afsim_sweep_plan *plan, const afsim_sweep_points *pts, int xa, int si,
-                                const char *path, afsim_error *err) {
-  const afsim_sweep_axis *X = &plan->axes[xa];
-  size_t nx = X->count, ncomb = plan->npoints / nx, ns = pts->nstats;
-  size_t ncurves = ncomb < MAX_CURVES ? ncomb : MAX_CURVES;
-  const char *name = plan->columns[pts->stat_col[si]];
-  double *buf = malloc(4 * nx * sizeof(double));
-  if (!buf) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-  double *x = buf, *y = x + nx, *lo = y + nx, *hi = lo + nx;
+/* Points between two consecutive values of axis a in the point order (the product of the later axes' counts). */
+static size_t axis_stride(const afsim_sweep_plan *plan, int a) {
   size_t stride = 1;
-  for (size_t a = (size_t)xa + 1; a < plan->naxes; a++) stride *= plan->axes[a].count;
-  /* combination c of the other axes -> the point of x index i */
-#define POINT_OF(c, i) (((c) / stride) * nx * stride + (i) * stride + (c) % stride)
+  for (size_t b = (size_t)a + 1; b < plan->naxes; b++) stride *= plan->axes[b].count;
+  return stride;
+}
+
+/* Smallest and largest value of an axis. */
+static void axis_extent(const afsim_sweep_axis *X, double *lo, double *hi) {
+  double xmin = X->values[0], xmax = X->values[0];
+  for (size_t i = 0; i < X->count; i++) xmin = fmin(xmin, X->values[i]), xmax = fmax(xmax, X->values[i]);
+  *lo = xmin;
+  *hi = xmax;
+}
+
+/* The entries of a figure legend, added one by one. */
+typedef struct legend {
+  const char *labels[MAX_CURVES + AFSIM_NCLASSES + 1];
+  afsim_rgb colors[MAX_CURVES + AFSIM_NCLASSES + 1];
+  int syms[MAX_CURVES + AFSIM_NCLASSES + 1];
+  size_t n;
+} legend;
+
+/* Append one entry to lg. */
+static void legend_add(legend *lg, const char *label, afsim_rgb color, int sym) {
+  lg->labels[lg->n] = label;
+  lg->colors[lg->n] = color;
+  lg->syms[lg->n] = sym;
+  lg->n++;
+}
+
+/* Draw lg in the current panel, if it has entries. */
+static void legend_draw(afsim_figure *fig, const legend *lg) {
+  if (lg->n) afsim_figure_legend(fig, lg->n, lg->labels, lg->colors, lg->syms);
+}
+
+/* The points of one scalar (stat si) of the curves against axis xa: curve c is combination c of the other axes. */
+typedef struct curve_grid {
+  const afsim_sweep_plan *plan;
+  const afsim_sweep_points *pts;
+  const afsim_sweep_axis *X;
+  int xa, si;
+  size_t nx, ncurves, stride, ns;
+} curve_grid;
+
+/* Combination c of the other axes -> the point of x index i. */
+static size_t point_of(const curve_grid *g, size_t c, size_t i) {
+  return (c / g->stride) * g->nx * g->stride + i * g->stride + c % g->stride;
+}
+
+/* Range of mean +- std over every finite point of the curves ([0, 1] if none). */
+static void curves_yrange(const curve_grid *g, double *ymin_out, double *ymax_out) {
   double ymin = INFINITY, ymax = -INFINITY;
-  for (size_t c = 0; c < ncurves; c++)
-    for (size_t i = 0; i < nx; i++) {
-      size_t p = POINT_OF(c, i);
-      double m = pts->mean[p * ns + (size_t)si], s = pts->std[p * ns + (size_t)si];
+  for (size_t c = 0; c < g->ncurves; c++)
+    for (size_t i = 0; i < g->nx; i++) {
+      size_t p = point_of(g, c, i);
+      double m = g->pts->mean[p * g->ns + (size_t)g->si], s = g->pts->std[p * g->ns + (size_t)g->si];
       if (!isfinite(m)) continue;
       if (!isfinite(s)) s = 0;
       ymin = fmin(ymin, m - s);
       ymax = fmax(ymax, m + s);
     }
   if (!isfinite(ymin)) ymin = 0, ymax = 1;
+  *ymin_out = ymin;
+  *ymax_out = ymax;
+}
+
+/* Label of curve c: the other varied axes' values at its combination (empty if none varies). */
+static void curve_label(const curve_grid *g, size_t c, char *label, size_t len) {
+  const afsim_sweep_plan *plan = g->plan;
+  size_t idx[AFSIM_SWEEP_MAX_AXES], n = 0;
+  afsim_sweep_run_coords(plan, point_of(g, c, 0) * (size_t)plan->seeds, idx, NULL);
+  label[0] = '\0';
+  for (size_t a = 0; a < plan->naxes; a++)
+    if ((int)a != g->xa && plan->axes[a].count > 1 && n < len)
+      n += (size_t)snprintf(label + n, len - n, "%s%s = %s", n ? ", " : "", bare(plan->axes[a].name),
+                            plan->axes[a].texts[idx[a]]);
+}
+
+/* Draw curve c (line, points and, over several seeds, error bars); buf holds 4 nx doubles. */
+static void draw_curve(afsim_figure *fig, const curve_grid *g, size_t c, afsim_rgb color, afsim_symbol symbol,
+                       double *buf) {
+  size_t nx = g->nx;
+  double *x = buf, *y = x + nx, *lo = y + nx, *hi = lo + nx;
+  for (size_t i = 0; i < nx; i++) {
+    size_t p = point_of(g, c, i);
+    double m = g->pts->mean[p * g->ns + (size_t)g->si], s = g->pts->std[p * g->ns + (size_t)g->si];
+    x[i] = g->X->values[i];
+    y[i] = m;
+    lo[i] = isfinite(m) && isfinite(s) ? m - s : NAN;
+    hi[i] = isfinite(m) && isfinite(s) ? m + s : NAN;
+  }
+  afsim_figure_line(fig, nx, x, y, color, AFSIM_SOLID, 1);
+  afsim_figure_points(fig, nx, x, y, color, symbol, 1.2);
+  if (g->plan->seeds > 1) afsim_figure_errorbars(fig, nx, x, lo, hi, color);
+}
+
+/* Values of x where every run of some curve failed (blow-up): a grey cross at height y_mark,
+ * so that a gap in a curve reads as "failed" and not as "not swept"; buf holds 2 nx doubles. */
+static void mark_failed(afsim_figure *fig, const curve_grid *g, double y_mark, double *buf, legend *lg) {
+  double *x = buf, *y = x + g->nx;
+  size_t nfailed = 0;
+  for (size_t i = 0; i < g->nx; i++) {
+    int all_failed = 0;
+    for (size_t c = 0; c < g->ncurves; c++) {
+      size_t p = point_of(g, c, i);
+      all_failed |= g->pts->failed[p] == g->pts->runs[p];
+    }
+    if (!all_failed) continue;
+    x[nfailed] = g->X->values[i];
+    y[nfailed] = y_mark;
+    nfailed++;
+  }
+  if (nfailed) {
+    afsim_figure_points(fig, nfailed, x, y, AFSIM_GREY, AFSIM_SYM_CROSS, 1.0);
+    legend_add(lg, "every run failed", AFSIM_GREY, AFSIM_SYM_CROSS);
+  }
+}
+
+/* A scalar against the x axis: one curve per combination of the other axes. */
+static afsim_status plot_curves(const afsim_sweep_plan *plan, const afsim_sweep_points *pts, int xa, int si,
+                                const char *path, afsim_error *err) {
+  const afsim_sweep_axis *X = &plan->axes[xa];
+  size_t nx = X->count, ncomb = plan->npoints / nx;
+  curve_grid g = {plan, pts, X, xa, si, nx, ncomb < MAX_CURVES ? ncomb : MAX_CURVES, axis_stride(plan, xa),
+                  pts->nstats};
+  const char *name = plan->columns[pts->stat_col[si]];
+  double *buf = malloc(4 * nx * sizeof(double));
+  if (!buf) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  double ymin, ymax, xmin, xmax;
+  curves_yrange(&g, &ymin, &ymax);
   double pad = ymax > ymin ? 0.05 * (ymax - ymin) : fmax(0.5, 0.1 * fabs(ymax));
-  double xmin = X->values[0], xmax = X->values[0];
-  for (size_t i = 0; i < nx; i++) xmin = fmin(xmin, X->values[i]), xmax = fmax(xmax, X->values[i]);
+  axis_extent(X, &xmin, &xmax);
   double xpad = 0.03 * (xmax - xmin);
 
   afsim_figure *fig;
@@ -103,9 +208,8 @@ static afsim_status plot_curves(const afsim_sweep_plan *plan, const afsim_sweep_
     return st;
   }
   char title[256];
-  int seeds = plan->seeds > 1;
-  snprintf(title, sizeof title, "%s%s%s", name, seeds ? " (mean and std over seeds)" : "",
-           ncomb > ncurves ? " - first 8 curves" : "");
+  snprintf(title, sizeof title, "%s%s%s", name, plan->seeds > 1 ? " (mean and std over seeds)" : "",
+           ncomb > g.ncurves ? " - first 8 curves" : "");
   afsim_figure_panel(fig, 0, 0, xmin - xpad, xmax + xpad, ymin - pad, ymax + pad, bare(X->name), name, title, 0);
   static const afsim_symbol symbols[MAX_CURVES] = {AFSIM_SYM_CIRCLE, AFSIM_SYM_DIAMOND, AFSIM_SYM_SQUARE,
                                                    AFSIM_SYM_TRIANGLE, AFSIM_SYM_STAR, AFSIM_SYM_CROSS,
@@ -113,60 +217,14 @@ static afsim_status plot_curves(const afsim_sweep_plan *plan, const afsim_sweep_
   const afsim_rgb colors[MAX_CURVES] = {AFSIM_BLUE,  AFSIM_RED,  AFSIM_GREEN, AFSIM_ORANGE,
                                         AFSIM_BROWN, AFSIM_GREY, AFSIM_BLACK, AFSIM_PALEBLUE};
   char labels[MAX_CURVES][256];
-  const char *lab[MAX_CURVES + 1];
-  int syms[MAX_CURVES + 1];
-  size_t nlegend = 0;
-  for (size_t c = 0; c < ncurves; c++) {
-    for (size_t i = 0; i < nx; i++) {
-      size_t p = POINT_OF(c, i);
-      double m = pts->mean[p * ns + (size_t)si], s = pts->std[p * ns + (size_t)si];
-      x[i] = X->values[i];
-      y[i] = m;
-      lo[i] = isfinite(m) && isfinite(s) ? m - s : NAN;
-      hi[i] = isfinite(m) && isfinite(s) ? m + s : NAN;
-    }
-    afsim_figure_line(fig, nx, x, y, colors[c], AFSIM_SOLID, 1);
-    afsim_figure_points(fig, nx, x, y, colors[c], symbols[c], 1.2);
-    if (seeds) afsim_figure_errorbars(fig, nx, x, lo, hi, colors[c]);
-    /* label: the other axes' values at this combination */
-    size_t idx[AFSIM_SWEEP_MAX_AXES], n = 0;
-    afsim_sweep_run_coords(plan, POINT_OF(c, 0) * (size_t)plan->seeds, idx, NULL);
-    labels[c][0] = '\0';
-    for (size_t a = 0; a < plan->naxes; a++)
-      if ((int)a != xa && plan->axes[a].count > 1 && n < sizeof labels[c])
-        n += (size_t)snprintf(labels[c] + n, sizeof labels[c] - n, "%s%s = %s", n ? ", " : "",
-                              bare(plan->axes[a].name), plan->axes[a].texts[idx[a]]);
-    if (n) {
-      lab[nlegend] = labels[c];
-      syms[nlegend] = symbols[c];
-      nlegend++;
-    }
+  legend lg = {.n = 0};
+  for (size_t c = 0; c < g.ncurves; c++) {
+    draw_curve(fig, &g, c, colors[c], symbols[c], buf);
+    curve_label(&g, c, labels[c], sizeof labels[c]);
+    if (labels[c][0]) legend_add(&lg, labels[c], colors[c], symbols[c]);
   }
-  /* values of x where every run of some curve failed (blow-up): a grey cross on the lower
-   * edge, so that a gap in a curve reads as "failed" and not as "not swept" */
-  size_t nfailed = 0;
-  for (size_t i = 0; i < nx; i++) {
-    int all_failed = 0;
-    for (size_t c = 0; c < ncurves; c++) {
-      size_t p = POINT_OF(c, i);
-      all_failed |= pts->failed[p] == pts->runs[p];
-    }
-    if (!all_failed) continue;
-    x[nfailed] = X->values[i];
-    y[nfailed] = ymin - 0.5 * pad;
-    nfailed++;
-  }
-  afsim_rgb legend_colors[MAX_CURVES + 1];
-  for (size_t c = 0; c < nlegend; c++) legend_colors[c] = colors[c];
-  if (nfailed) {
-    afsim_figure_points(fig, nfailed, x, y, AFSIM_GREY, AFSIM_SYM_CROSS, 1.0);
-    lab[nlegend] = "every run failed";
-    syms[nlegend] = AFSIM_SYM_CROSS;
-    legend_colors[nlegend] = AFSIM_GREY;
-    nlegend++;
-  }
-#undef POINT_OF
-  if (nlegend) afsim_figure_legend(fig, nlegend, lab, legend_colors, syms);
+  mark_failed(fig, &g, ymin - 0.5 * pad, buf, &lg);
+  legend_draw(fig, &lg);
   free(buf);
   return afsim_figure_close(fig, err);
 }
@@ -178,9 +236,7 @@ static afsim_status plot_heatmap(const afsim_sweep_plan *plan, const afsim_sweep
   size_t nx = X->count, ny = Y->count, ns = pts->nstats;
   double *z = malloc(nx * ny * sizeof(double));
   if (!z) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-  size_t sx = 1, sy = 1;
-  for (size_t a = (size_t)xa + 1; a < plan->naxes; a++) sx *= plan->axes[a].count;
-  for (size_t a = (size_t)ya + 1; a < plan->naxes; a++) sy *= plan->axes[a].count;
+  size_t sx = axis_stride(plan, xa), sy = axis_stride(plan, ya);
   /* the image runs from the smallest value up: a descending axis is read backwards; the
    * other axes at their first value; cells are centred on equally spaced values */
   int flip_x = X->values[nx - 1] < X->values[0], flip_y = Y->values[ny - 1] < Y->values[0];
@@ -206,17 +262,14 @@ static afsim_status plot_heatmap(const afsim_sweep_plan *plan, const afsim_sweep
   return afsim_figure_close(fig, err);
 }
 
-/* The most frequent class of each point over the stability phase diagram. */
-static afsim_status plot_classes(const afsim_sweep_plan *plan, const afsim_sweep_points *pts, int xa, int ya,
-                                 const char *path, afsim_error *err) {
-  const afsim_sweep_axis *X = &plan->axes[xa], *Y = &plan->axes[ya];
-  size_t nx = X->count, ny = Y->count;
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (size_t i = 0; i < nx; i++) xmin = fmin(xmin, X->values[i]), xmax = fmax(xmax, X->values[i]);
-  for (size_t j = 0; j < ny; j++) ymin = fmin(ymin, Y->values[j]), ymax = fmax(ymax, Y->values[j]);
-  double hx = 0.5 * (xmax - xmin) / (double)(nx - 1), hy = 0.5 * (ymax - ymin) / (double)(ny - 1);
-
-  /* background: the linear-stability classes of the two keys, if both enter it */
+/* The linear-stability phase diagram over keys X and Y in the box [x0, x1] x [y0, y1] (at the
+ * plan's first point), or, if it cannot be computed there, over the box of the points; NULL when
+ * a key does not enter it or neither box works. */
+static afsim_lsa_phase *lsa_background(const afsim_sweep_plan *plan, const afsim_sweep_axis *X,
+                                       const afsim_sweep_axis *Y, double hx, double hy) {
+  double xmin, xmax, ymin, ymax;
+  axis_extent(X, &xmin, &xmax);
+  axis_extent(Y, &ymin, &ymax);
   afsim_lsa_phase *ph = NULL;
   afsim_lsa_param px, py;
   afsim_error e;
@@ -233,6 +286,61 @@ static afsim_status plot_classes(const afsim_sweep_plan *plan, const afsim_sweep
       if (afsim_lsa_phase_compute(&pb, &ax, &ay, 0, 1e-6, &ph, &e) != AFSIM_OK) ph = NULL;
     }
   }
+  return ph;
+}
+
+/* Draw the stability classes of ph as the background, with their boundaries. */
+static void draw_lsa(afsim_figure *fig, const afsim_lsa_phase *ph) {
+  const afsim_rgb lsa_colors[3] = {AFSIM_BROWN, AFSIM_PALEBLUE, AFSIM_YELLOW};
+  double cx = 0.5 * (ph->x[1] - ph->x[0]), cy = 0.5 * (ph->y[1] - ph->y[0]);
+  afsim_figure_classes(fig, ph->nx, ph->ny, ph->cls, ph->x[0] - cx, ph->x[ph->nx - 1] + cx, ph->y[0] - cy,
+                       ph->y[ph->ny - 1] + cy, 3, lsa_colors);
+  /* the boundaries as y(x) along columns and as x(y) along rows: a boundary parallel to
+   * the y axis (the stable / oscillatory onset at fixed Pe) appears only in the second */
+  afsim_figure_line(fig, ph->nx, ph->x, ph->col_stable, AFSIM_BLACK, AFSIM_SOLID, 1.5);
+  afsim_figure_line(fig, ph->nx, ph->x, ph->col_oscillatory, AFSIM_BLACK, AFSIM_SOLID, 1.5);
+  afsim_figure_line(fig, ph->ny, ph->row_stable, ph->y, AFSIM_BLACK, AFSIM_SOLID, 1.5);
+  afsim_figure_line(fig, ph->ny, ph->row_oscillatory, ph->y, AFSIM_BLACK, AFSIM_SOLID, 1.5);
+}
+
+static const afsim_symbol class_symbol[AFSIM_NCLASSES] = {AFSIM_SYM_CIRCLE,  AFSIM_SYM_SQUARE, AFSIM_SYM_TRIANGLE,
+                                                          AFSIM_SYM_DIAMOND, AFSIM_SYM_STAR,   AFSIM_SYM_CROSS};
+
+/* Draw each point of the (xa, ya) plane (the other axes at their first value) with the symbol of
+ * its most frequent class, class by class; the legend lists the classes drawn. */
+static void draw_class_points(afsim_figure *fig, const afsim_sweep_plan *plan, const afsim_sweep_points *pts, int xa,
+                              int ya, legend *lg) {
+  const afsim_sweep_axis *X = &plan->axes[xa], *Y = &plan->axes[ya];
+  size_t sx = axis_stride(plan, xa), sy = axis_stride(plan, ya);
+  int present[AFSIM_NCLASSES] = {0}, any_failed = 0;
+  for (int c = -1; c < AFSIM_NCLASSES; c++) {
+    for (size_t j = 0; j < Y->count; j++)
+      for (size_t i = 0; i < X->count; i++) {
+        size_t p = j * sy + i * sx; /* the other axes at their first value */
+        if (pts->class_mode[p] != c) continue;
+        double x = X->values[i], y = Y->values[j];
+        if (c < 0) afsim_figure_points(fig, 1, &x, &y, AFSIM_GREY, AFSIM_SYM_DOT, 1.5); /* every run failed */
+        else afsim_figure_points(fig, 1, &x, &y, AFSIM_BLACK, class_symbol[c], 1.5);
+        if (c >= 0) present[c] = 1;
+        else any_failed = 1;
+      }
+  }
+  for (int c = 0; c < AFSIM_NCLASSES; c++)
+    if (present[c]) legend_add(lg, afsim_class_name((afsim_pattern_class)c), AFSIM_BLACK, class_symbol[c]);
+  if (any_failed) legend_add(lg, "every run failed", AFSIM_GREY, AFSIM_SYM_DOT);
+}
+
+/* The most frequent class of each point over the stability phase diagram. */
+static afsim_status plot_classes(const afsim_sweep_plan *plan, const afsim_sweep_points *pts, int xa, int ya,
+                                 const char *path, afsim_error *err) {
+  const afsim_sweep_axis *X = &plan->axes[xa], *Y = &plan->axes[ya];
+  double xmin, xmax, ymin, ymax;
+  axis_extent(X, &xmin, &xmax);
+  axis_extent(Y, &ymin, &ymax);
+  double hx = 0.5 * (xmax - xmin) / (double)(X->count - 1), hy = 0.5 * (ymax - ymin) / (double)(Y->count - 1);
+
+  /* background: the linear-stability classes of the two keys, if both enter it */
+  afsim_lsa_phase *ph = lsa_background(plan, X, Y, hx, hy);
   double bx0 = xmin - hx, bx1 = xmax + hx, by0 = ymin - hy, by1 = ymax + hy;
   afsim_figure *fig;
   afsim_status st = afsim_figure_open(&fig, path, 900, 700, 1, 1, err);
@@ -244,54 +352,10 @@ static afsim_status plot_classes(const afsim_sweep_plan *plan, const afsim_sweep
                      ph ? "classes over the stability diagram (brown stable, pale blue oscillatory, yellow stationary)"
                         : "classes of the simulations",
                      0);
-  if (ph) {
-    const afsim_rgb lsa_colors[3] = {AFSIM_BROWN, AFSIM_PALEBLUE, AFSIM_YELLOW};
-    double cx = 0.5 * (ph->x[1] - ph->x[0]), cy = 0.5 * (ph->y[1] - ph->y[0]);
-    afsim_figure_classes(fig, ph->nx, ph->ny, ph->cls, ph->x[0] - cx, ph->x[ph->nx - 1] + cx, ph->y[0] - cy,
-                         ph->y[ph->ny - 1] + cy, 3, lsa_colors);
-    /* the boundaries as y(x) along columns and as x(y) along rows: a boundary parallel to
-     * the y axis (the stable / oscillatory onset at fixed Pe) appears only in the second */
-    afsim_figure_line(fig, ph->nx, ph->x, ph->col_stable, AFSIM_BLACK, AFSIM_SOLID, 1.5);
-    afsim_figure_line(fig, ph->nx, ph->x, ph->col_oscillatory, AFSIM_BLACK, AFSIM_SOLID, 1.5);
-    afsim_figure_line(fig, ph->ny, ph->row_stable, ph->y, AFSIM_BLACK, AFSIM_SOLID, 1.5);
-    afsim_figure_line(fig, ph->ny, ph->row_oscillatory, ph->y, AFSIM_BLACK, AFSIM_SOLID, 1.5);
-  }
-  static const afsim_symbol class_symbol[AFSIM_NCLASSES] = {AFSIM_SYM_CIRCLE,  AFSIM_SYM_SQUARE, AFSIM_SYM_TRIANGLE,
-                                                            AFSIM_SYM_DIAMOND, AFSIM_SYM_STAR,   AFSIM_SYM_CROSS};
-  size_t sx = 1, sy = 1;
-  for (size_t a = (size_t)xa + 1; a < plan->naxes; a++) sx *= plan->axes[a].count;
-  for (size_t a = (size_t)ya + 1; a < plan->naxes; a++) sy *= plan->axes[a].count;
-  int present[AFSIM_NCLASSES] = {0}, any_failed = 0;
-  for (int c = -1; c < AFSIM_NCLASSES; c++) {
-    for (size_t j = 0; j < ny; j++)
-      for (size_t i = 0; i < nx; i++) {
-        size_t p = j * sy + i * sx; /* the other axes at their first value */
-        if (pts->class_mode[p] != c) continue;
-        double x = X->values[i], y = Y->values[j];
-        if (c < 0) afsim_figure_points(fig, 1, &x, &y, AFSIM_GREY, AFSIM_SYM_DOT, 1.5); /* every run failed */
-        else afsim_figure_points(fig, 1, &x, &y, AFSIM_BLACK, class_symbol[c], 1.5);
-        if (c >= 0) present[c] = 1;
-        else any_failed = 1;
-      }
-  }
-  const char *labels[AFSIM_NCLASSES + 1];
-  afsim_rgb colors[AFSIM_NCLASSES + 1];
-  int syms[AFSIM_NCLASSES + 1];
-  size_t n = 0;
-  for (int c = 0; c < AFSIM_NCLASSES; c++)
-    if (present[c]) {
-      labels[n] = afsim_class_name((afsim_pattern_class)c);
-      colors[n] = AFSIM_BLACK;
-      syms[n] = class_symbol[c];
-      n++;
-    }
-  if (any_failed) {
-    labels[n] = "every run failed";
-    colors[n] = AFSIM_GREY;
-    syms[n] = AFSIM_SYM_DOT;
-    n++;
-  }
-  if (n) afsim_figure_legend(fig, n, labels, colors, syms);
+  if (ph) draw_lsa(fig, ph);
+  legend lg = {.n = 0};
+  draw_class_points(fig, plan, pts, xa, ya, &lg);
+  legend_draw(fig, &lg);
   afsim_lsa_phase_free(ph);
   return afsim_figure_close(fig, err);
 }
