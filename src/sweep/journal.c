@@ -100,17 +100,8 @@ static int parse_record(char *line, const afsim_sweep_plan *plan, afsim_sweep_re
   return 0;
 }
 
-afsim_status afsim_sweep_journal_open(afsim_sweep_journal **out, const char *path, const afsim_sweep_plan *plan,
-                                      int fresh, void (*on_record)(void *ctx, const afsim_sweep_record *rec),
-                                      void *ctx, afsim_error *err) {
-  *out = NULL;
-  afsim_sweep_journal *j = calloc(1, sizeof *j);
-  if (!j) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-  snprintf(j->path, sizeof j->path, "%s", path);
-  j->ncols = plan->ncols;
-  char header[256], header_v1[256];
-  header_line(plan, header, sizeof header, JOURNAL_MAGIC);
-  header_line(plan, header_v1, sizeof header_v1, JOURNAL_MAGIC_V1);
+/* Open (creating) j's file at path for appending and take its lock; on failure free j. */
+static afsim_status journal_open_locked(afsim_sweep_journal *j, const char *path, afsim_error *err) {
   j->fd = open(path, O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (j->fd < 0) {
     afsim_status st = afsim_error_set(err, AFSIM_ERR_INPUT, "%s: cannot create the sweep journal: %s", path,
@@ -121,50 +112,50 @@ afsim_status afsim_sweep_journal_open(afsim_sweep_journal **out, const char *pat
   /* one sweep per journal: a second one would interleave its runs with ours (the lock goes
    * with the process, also when it is killed) */
   if (flock(j->fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
-    close(j->fd);
-    free(j);
+    afsim_sweep_journal_close(j);
     return afsim_error_set(err, AFSIM_ERR_INPUT, "%s is in use by another running sweep", path);
   }
-  if (fresh && ftruncate(j->fd, 0) != 0) goto io_fail;
-  struct stat sb;
-  if (fstat(j->fd, &sb) != 0) goto io_fail;
-  if (sb.st_size == 0) {
-    if (write_all(j->fd, header, strlen(header)) != 0 || fsync(j->fd) != 0) goto io_fail;
-    *out = j;
-    return AFSIM_OK;
-  }
+  return AFSIM_OK;
+}
 
-  /* an existing journal: read it whole (about 20 bytes per value) */
-  char *text = malloc((size_t)sb.st_size + 1);
-  if (!text) {
-    close(j->fd);
-    free(j);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory reading %s", path);
-  }
+/* The first size bytes of fd in a new NUL-terminated buffer (NULL: out of memory); *got: the bytes read. */
+static char *read_whole(int fd, size_t size, size_t *got_out) {
+  char *text = malloc(size + 1);
+  if (!text) return NULL;
   size_t got = 0;
-  while (got < (size_t)sb.st_size) {
-    ssize_t r = pread(j->fd, text + got, (size_t)sb.st_size - got, (off_t)got);
+  while (got < size) {
+    ssize_t r = pread(fd, text + got, size - got, (off_t)got);
     if (r < 0 && errno == EINTR) continue;
     if (r <= 0) break;
     got += (size_t)r;
   }
   text[got] = '\0';
+  *got_out = got;
+  return text;
+}
+
+/* Check that text starts with this sweep's header (version 2, or version 1: *legacy = 1). */
+static afsim_status check_header(const char *text, size_t got, const char *header, const char *header_v1,
+                                 const char *path, int *legacy_out, afsim_error *err) {
   size_t hlen = strlen(header);
   int legacy = got >= hlen && memcmp(text, header_v1, hlen) == 0; /* same length as header */
-  if (!legacy && (got < hlen || memcmp(text, header, hlen) != 0)) {
-    int ours = strncmp(text, JOURNAL_MAGIC, strlen(JOURNAL_MAGIC)) == 0 ||
-               strncmp(text, JOURNAL_MAGIC_V1, strlen(JOURNAL_MAGIC_V1)) == 0;
-    free(text);
-    close(j->fd);
-    free(j);
-    if (!ours)
-      return afsim_error_set(err, AFSIM_ERR_INPUT, "%s exists and is not an afsim sweep journal: use another -o",
-                             path);
-    return afsim_error_set(err, AFSIM_ERR_INPUT,
-                           "%s belongs to another sweep (other base configuration, values, seeds or analyses): use "
-                           "another -o, or --fresh to discard it and start over",
-                           path);
-  }
+  *legacy_out = legacy;
+  if (legacy || (got >= hlen && memcmp(text, header, hlen) == 0)) return AFSIM_OK;
+  int ours = strncmp(text, JOURNAL_MAGIC, strlen(JOURNAL_MAGIC)) == 0 ||
+             strncmp(text, JOURNAL_MAGIC_V1, strlen(JOURNAL_MAGIC_V1)) == 0;
+  if (!ours)
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "%s exists and is not an afsim sweep journal: use another -o", path);
+  return afsim_error_set(err, AFSIM_ERR_INPUT,
+                         "%s belongs to another sweep (other base configuration, values, seeds or analyses): use "
+                         "another -o, or --fresh to discard it and start over",
+                         path);
+}
+
+/* Hand each complete record of text after its header (hlen bytes) to on_record; *good: the end
+ * of the last complete line. A record that fails its checksum or does not parse is an error. */
+static afsim_status replay_records(char *text, size_t got, size_t hlen, int legacy, const afsim_sweep_plan *plan,
+                                   const char *path, void (*on_record)(void *ctx, const afsim_sweep_record *rec),
+                                   void *ctx, size_t *good_out, afsim_error *err) {
   /* every complete line is a record; a torn last line (no newline: killed while
    * writing) is cut off so that the next record starts on a line of its own */
   size_t pos = hlen, good = hlen;
@@ -177,9 +168,6 @@ afsim_status afsim_sweep_journal_open(afsim_sweep_journal **out, const char *pat
     if (sum < 0 || (sum == 0 && !legacy) || parse_record(text + pos, plan, &rec) != 0) {
       long line = 2;
       for (size_t i = hlen; i < pos; i++) line += text[i] == '\0';
-      free(text);
-      close(j->fd);
-      free(j);
       return afsim_error_set(err, AFSIM_ERR_INPUT, "%s:%ld: %s (remove the file, or --fresh)", path, line,
                              sum < 0 ? "the record fails its checksum (edited or damaged)"
                                      : sum == 0 && !legacy ? "a record without its checksum"
@@ -189,14 +177,61 @@ afsim_status afsim_sweep_journal_open(afsim_sweep_journal **out, const char *pat
     pos = (size_t)(nl - text) + 1;
     good = pos;
   }
+  *good_out = good;
+  return AFSIM_OK;
+}
+
+/* Read the existing journal of j (size bytes): check its header and replay its records;
+ * *good: the length of its complete lines, *got: the bytes read. */
+static afsim_status journal_replay(const afsim_sweep_journal *j, const char *path, const afsim_sweep_plan *plan,
+                                   size_t size, void (*on_record)(void *ctx, const afsim_sweep_record *rec),
+                                   void *ctx, size_t *good, size_t *got, afsim_error *err) {
+  char header[256], header_v1[256];
+  header_line(plan, header, sizeof header, JOURNAL_MAGIC);
+  header_line(plan, header_v1, sizeof header_v1, JOURNAL_MAGIC_V1);
+  /* read it whole (about 20 bytes per value) */
+  char *text = read_whole(j->fd, size, got);
+  if (!text) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory reading %s", path);
+  int legacy;
+  afsim_status st = check_header(text, *got, header, header_v1, path, &legacy, err);
+  if (st == AFSIM_OK)
+    st = replay_records(text, *got, strlen(header), legacy, plan, path, on_record, ctx, good, err);
   free(text);
+  return st;
+}
+
+afsim_status afsim_sweep_journal_open(afsim_sweep_journal **out, const char *path, const afsim_sweep_plan *plan,
+                                      int fresh, void (*on_record)(void *ctx, const afsim_sweep_record *rec),
+                                      void *ctx, afsim_error *err) {
+  *out = NULL;
+  afsim_sweep_journal *j = calloc(1, sizeof *j);
+  if (!j) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  snprintf(j->path, sizeof j->path, "%s", path);
+  j->ncols = plan->ncols;
+  afsim_status st = journal_open_locked(j, path, err);
+  if (st != AFSIM_OK) return st;
+  if (fresh && ftruncate(j->fd, 0) != 0) goto io_fail;
+  struct stat sb;
+  if (fstat(j->fd, &sb) != 0) goto io_fail;
+  if (sb.st_size == 0) {
+    char header[256];
+    header_line(plan, header, sizeof header, JOURNAL_MAGIC);
+    if (write_all(j->fd, header, strlen(header)) != 0 || fsync(j->fd) != 0) goto io_fail;
+    *out = j;
+    return AFSIM_OK;
+  }
+  /* an existing journal */
+  size_t good = 0, got = 0;
+  if ((st = journal_replay(j, path, plan, (size_t)sb.st_size, on_record, ctx, &good, &got, err)) != AFSIM_OK) {
+    afsim_sweep_journal_close(j);
+    return st;
+  }
   if (good < got && ftruncate(j->fd, (off_t)good) != 0) goto io_fail;
   *out = j;
   return AFSIM_OK;
-io_fail:;
-  afsim_status st = afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", path, strerror(errno));
-  close(j->fd);
-  free(j);
+io_fail:
+  st = afsim_error_set(err, AFSIM_ERR_IO, "%s: %s", path, strerror(errno));
+  afsim_sweep_journal_close(j);
   return st;
 }
 
