@@ -441,99 +441,137 @@ typedef struct start_msg {
   char msg[AFSIM_MSG_LEN];
 } start_msg;
 
+/* Whether this sweep runs over MPI ranks (o->mpi and more than one rank), and this rank's place. */
+static afsim_status mpi_setup(const afsim_sweep_opts *o, mpi_ctx *m, afsim_error *err) {
+  if (o->mpi) {
+#ifdef AFSIM_HAVE_MPI
+    m->on = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &m->rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &m->size);
+    if (m->size == 1) m->on = 0;
+#else
+    (void)m;
+    return afsim_error_set(err, AFSIM_ERR_INPUT, "this afsim was built without MPI (-DAFSIM_MPI=OFF): no MPI sweeps");
+#endif
+  }
+  (void)err;
+  return AFSIM_OK;
+}
+
+/* The worker threads of this rank: o->jobs, or one per core (one per rank under MPI), at most one per run. */
+static int choose_jobs(const afsim_sweep_plan *plan, const afsim_sweep_opts *o, const mpi_ctx *m) {
+  int jobs = o->jobs;
+  if (jobs <= 0) {
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    jobs = m->on ? 1 : (ncpu > 0 ? (int)ncpu : 1);
+  }
+  if ((size_t)jobs > plan->nruns) jobs = plan->nruns > 0 ? (int)plan->nruns : 1;
+  return jobs;
+}
+
+/* Rank 0 prepares the sweep (root_prepare) and tells every rank its verdict; on failure r is freed. */
+static afsim_status start_everywhere(root_state *r, const afsim_sweep_opts *o, const char *journal, const mpi_ctx *m,
+                                     afsim_error *err) {
+  start_msg sm = {0};
+  if (m->rank == 0) {
+    afsim_error e;
+    afsim_error_clear(&e);
+    afsim_status st = root_prepare(r, o, journal, &e);
+    sm.st = st;
+    snprintf(sm.msg, sizeof sm.msg, "%s", e.msg);
+  }
+#ifdef AFSIM_HAVE_MPI
+  if (m->on) MPI_Bcast(&sm, (int)sizeof sm, MPI_BYTE, 0, MPI_COMM_WORLD);
+#endif
+  if (sm.st != AFSIM_OK) {
+    root_free(r);
+    return afsim_error_set(err, (afsim_status)sm.st, "%s", sm.msg);
+  }
+  return AFSIM_OK;
+}
+
+/* Start the worker threads and run this rank's loop until the sweep ends; a failed start still
+ * takes part (so that no rank waits for this one) and is returned. */
+static afsim_status run_rank(engine *e, root_state *r, const mpi_ctx *m, double t0, afsim_error *err) {
+  afsim_status st;
+  pthread_t *threads = calloc((size_t)e->jobs, sizeof *threads);
+  if (!threads) st = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+  else st = engine_start(e, threads, err);
+  if (st != AFSIM_OK) {
+    /* still take part, so that no rank waits for this one */
+    e->stop = 1;
+  }
+#ifdef AFSIM_HAVE_MPI
+  if (m->rank != 0) worker_rank_loop(e);
+  else
+#endif
+    root_loop(e, r, m, t0);
+  if (threads) engine_stop(e, threads);
+  free(threads);
+  return st;
+}
+
+/* Rank 0 after the last run: fill the summary, write the results if every run is recorded, and
+ * say why not otherwise. */
+static afsim_status root_finish(const root_state *r, const afsim_sweep_opts *o, afsim_sweep_summary *sum,
+                                afsim_error *err) {
+  const afsim_sweep_plan *plan = r->plan;
+  afsim_status st;
+  sum->runs_executed = r->executed;
+  sum->runs_failed = r->failed;
+  sum->runs_complete = r->recorded - r->failed;
+  sum->run_wall_s = r->run_wall;
+  sum->run_cpu_s = r->run_cpu;
+  if (r->fatal != AFSIM_OK) {
+    *err = r->fatal_err;
+    st = r->fatal;
+  } else if (r->recorded == plan->nruns) {
+    st = write_results(r, o, &sum->figures, err);
+    sum->written = st == AFSIM_OK;
+  } else if (r->not_run > 0 && !(o->stop && *o->stop)) {
+    st = afsim_error_set(err, AFSIM_ERR_IO,
+                         "%zu run(s) could not be executed (first: %s); the journal keeps the %zu recorded runs: run "
+                         "the same command again to retry",
+                         r->not_run, r->not_run_msg, r->recorded);
+  } else {
+    st = afsim_error_set(err, AFSIM_INTERRUPTED, "interrupted with %zu of %zu runs recorded in %s", r->recorded,
+                         plan->nruns, sum->journal);
+  }
+  return st;
+}
+
 afsim_status afsim_sweep_execute(const afsim_sweep_plan *plan, const afsim_sweep_opts *o, afsim_sweep_summary *sum,
                                  afsim_error *err) {
   double t0 = afsim_wall_time();
   memset(sum, 0, sizeof *sum);
   mpi_ctx m = {0, 0, 1};
-  if (o->mpi) {
-#ifdef AFSIM_HAVE_MPI
-    m.on = 1;
-    MPI_Comm_rank(MPI_COMM_WORLD, &m.rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &m.size);
-    if (m.size == 1) m.on = 0;
-#else
-    return afsim_error_set(err, AFSIM_ERR_INPUT, "this afsim was built without MPI (-DAFSIM_MPI=OFF): no MPI sweeps");
-#endif
-  }
+  afsim_status st = mpi_setup(o, &m, err);
+  if (st != AFSIM_OK) return st;
   sum->rank = m.rank;
   sum->ranks = m.size;
   sum->runs_total = plan->nruns;
   sum->points = plan->npoints;
   snprintf(sum->journal, sizeof sum->journal, "%s.journal", o->output ? o->output : "");
 
-  int jobs = o->jobs;
-  if (jobs <= 0) {
-    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-    jobs = m.on ? 1 : (ncpu > 0 ? (int)ncpu : 1);
-  }
-  if ((size_t)jobs > plan->nruns) jobs = plan->nruns > 0 ? (int)plan->nruns : 1;
+  int jobs = choose_jobs(plan, o, &m);
   sum->jobs = jobs;
   /* each run single-threaded: OpenBLAS (the SVD's dgesdd) would otherwise start a thread per
    * core inside every worker */
   if (plan->analyses & AFSIM_SWEEP_SVD) openblas_set_num_threads(1);
 
   root_state r = {.plan = plan};
-  afsim_status st = AFSIM_OK;
-  start_msg sm = {0};
-  if (m.rank == 0) {
-    afsim_error e;
-    afsim_error_clear(&e);
-    st = root_prepare(&r, o, sum->journal, &e);
-    sm.st = st;
-    snprintf(sm.msg, sizeof sm.msg, "%s", e.msg);
-  }
-#ifdef AFSIM_HAVE_MPI
-  if (m.on) MPI_Bcast(&sm, (int)sizeof sm, MPI_BYTE, 0, MPI_COMM_WORLD);
-#endif
-  if (sm.st != AFSIM_OK) {
-    root_free(&r);
-    return afsim_error_set(err, (afsim_status)sm.st, "%s", sm.msg);
-  }
+  if ((st = start_everywhere(&r, o, sum->journal, &m, err)) != AFSIM_OK) return st;
   sum->runs_in_journal = r.in_journal;
 
   engine e = {.plan = plan, .o = o, .jobs = jobs};
-  pthread_t *threads = calloc((size_t)jobs, sizeof *threads);
-  if (!threads) st = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
-  else st = engine_start(&e, threads, err);
-  if (st != AFSIM_OK) {
-    /* still take part, so that no rank waits for this one */
-    e.stop = 1;
-  }
-#ifdef AFSIM_HAVE_MPI
-  if (m.rank != 0) worker_rank_loop(&e);
-  else
-#endif
-    root_loop(&e, &r, &m, t0);
-  if (threads) engine_stop(&e, threads);
-  free(threads);
-  if (st != AFSIM_OK) {
+  if ((st = run_rank(&e, &r, &m, t0, err)) != AFSIM_OK) {
     root_free(&r);
     return st;
   }
 
   sum->wall_s = afsim_wall_time() - t0;
   if (m.rank != 0) return AFSIM_OK;
-  sum->runs_executed = r.executed;
-  sum->runs_failed = r.failed;
-  sum->runs_complete = r.recorded - r.failed;
-  sum->run_wall_s = r.run_wall;
-  sum->run_cpu_s = r.run_cpu;
-  if (r.fatal != AFSIM_OK) {
-    *err = r.fatal_err;
-    st = r.fatal;
-  } else if (r.recorded == plan->nruns) {
-    st = write_results(&r, o, &sum->figures, err);
-    sum->written = st == AFSIM_OK;
-  } else if (r.not_run > 0 && !(o->stop && *o->stop)) {
-    st = afsim_error_set(err, AFSIM_ERR_IO,
-                         "%zu run(s) could not be executed (first: %s); the journal keeps the %zu recorded runs: run "
-                         "the same command again to retry",
-                         r.not_run, r.not_run_msg, r.recorded);
-  } else {
-    st = afsim_error_set(err, AFSIM_INTERRUPTED, "interrupted with %zu of %zu runs recorded in %s", r.recorded,
-                         plan->nruns, sum->journal);
-  }
+  st = root_finish(&r, o, sum, err);
   sum->wall_s = afsim_wall_time() - t0;
   root_free(&r);
   return st;
