@@ -490,8 +490,7 @@ static afsim_status start_everywhere(root_state *r, const afsim_sweep_opts *o, c
   return AFSIM_OK;
 }
 
-/* Start the worker threads and run this rank's loop until the sweep ends; a failed start still
- * takes part (so that no rank waits for this one) and is returned. */
+/* Start the worker threads and run this rank's loop until the sweep ends; returns a failed start. */
 static afsim_status run_rank(engine *e, root_state *r, const mpi_ctx *m, double t0, afsim_error *err) {
   afsim_status st;
   pthread_t *threads = calloc((size_t)e->jobs, sizeof *threads);
@@ -511,8 +510,7 @@ static afsim_status run_rank(engine *e, root_state *r, const mpi_ctx *m, double 
   return st;
 }
 
-/* Rank 0 after the last run: fill the summary, write the results if every run is recorded, and
- * say why not otherwise. */
+/* Rank 0 after the last run: the summary, and the results if every run is recorded (else why not). */
 static afsim_status root_finish(const root_state *r, const afsim_sweep_opts *o, afsim_sweep_summary *sum,
                                 afsim_error *err) {
   const afsim_sweep_plan *plan = r->plan;

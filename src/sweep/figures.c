@@ -163,9 +163,9 @@ static void draw_curve(afsim_figure *fig, const curve_grid *g, size_t c, afsim_r
   if (g->plan->seeds > 1) afsim_figure_errorbars(fig, nx, x, lo, hi, color);
 }
 
-/* Values of x where every run of some curve failed (blow-up): a grey cross at height y_mark,
- * so that a gap in a curve reads as "failed" and not as "not swept"; buf holds 2 nx doubles. */
+/* Mark with a grey cross at height y_mark each x where every run of some curve failed; buf: 2 nx doubles. */
 static void mark_failed(afsim_figure *fig, const curve_grid *g, double y_mark, double *buf, legend *lg) {
+  /* (blow-up) so that a gap in a curve reads as "failed" and not as "not swept" */
   double *x = buf, *y = x + g->nx;
   size_t nfailed = 0;
   for (size_t i = 0; i < g->nx; i++) {
@@ -262,11 +262,10 @@ static afsim_status plot_heatmap(const afsim_sweep_plan *plan, const afsim_sweep
   return afsim_figure_close(fig, err);
 }
 
-/* The linear-stability phase diagram over keys X and Y in the box [x0, x1] x [y0, y1] (at the
- * plan's first point), or, if it cannot be computed there, over the box of the points; NULL when
- * a key does not enter it or neither box works. */
+/* The stability phase diagram over keys X, Y at the plan's first point (NULL if a key does not enter it). */
 static afsim_lsa_phase *lsa_background(const afsim_sweep_plan *plan, const afsim_sweep_axis *X,
                                        const afsim_sweep_axis *Y, double hx, double hy) {
+  /* over the points' box padded by hx, hy, or else over the box itself */
   double xmin, xmax, ymin, ymax;
   axis_extent(X, &xmin, &xmax);
   axis_extent(Y, &ymin, &ymax);
@@ -306,8 +305,7 @@ static void draw_lsa(afsim_figure *fig, const afsim_lsa_phase *ph) {
 static const afsim_symbol class_symbol[AFSIM_NCLASSES] = {AFSIM_SYM_CIRCLE,  AFSIM_SYM_SQUARE, AFSIM_SYM_TRIANGLE,
                                                           AFSIM_SYM_DIAMOND, AFSIM_SYM_STAR,   AFSIM_SYM_CROSS};
 
-/* Draw each point of the (xa, ya) plane (the other axes at their first value) with the symbol of
- * its most frequent class, class by class; the legend lists the classes drawn. */
+/* Draw each point of the (xa, ya) plane in the symbol of its most frequent class; lg gets the classes drawn. */
 static void draw_class_points(afsim_figure *fig, const afsim_sweep_plan *plan, const afsim_sweep_points *pts, int xa,
                               int ya, legend *lg) {
   const afsim_sweep_axis *X = &plan->axes[xa], *Y = &plan->axes[ya];

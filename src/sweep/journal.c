@@ -151,8 +151,7 @@ static afsim_status check_header(const char *text, size_t got, const char *heade
                          path);
 }
 
-/* Hand each complete record of text after its header (hlen bytes) to on_record; *good: the end
- * of the last complete line. A record that fails its checksum or does not parse is an error. */
+/* Check each complete record after the header (hlen bytes) and hand it to on_record; *good: their end. */
 static afsim_status replay_records(char *text, size_t got, size_t hlen, int legacy, const afsim_sweep_plan *plan,
                                    const char *path, void (*on_record)(void *ctx, const afsim_sweep_record *rec),
                                    void *ctx, size_t *good_out, afsim_error *err) {
@@ -181,8 +180,7 @@ static afsim_status replay_records(char *text, size_t got, size_t hlen, int lega
   return AFSIM_OK;
 }
 
-/* Read the existing journal of j (size bytes): check its header and replay its records;
- * *good: the length of its complete lines, *got: the bytes read. */
+/* Read j's existing file (size bytes), check its header and replay its records (*good, *got: see above). */
 static afsim_status journal_replay(const afsim_sweep_journal *j, const char *path, const afsim_sweep_plan *plan,
                                    size_t size, void (*on_record)(void *ctx, const afsim_sweep_record *rec),
                                    void *ctx, size_t *good, size_t *got, afsim_error *err) {

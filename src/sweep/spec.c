@@ -167,8 +167,8 @@ static afsim_status axis_parse_list(const char *spec, const char *rest, afsim_sw
 }
 
 /* Read start:stop:count of the range form (rest: the text after KEY:) and check them. */
-static afsim_status axis_range_bounds(const char *spec, const char *rest, const afsim_sweep_axis *axis, double *start_out,
-                                      double *stop_out, long *count_out, afsim_error *err) {
+static afsim_status axis_range_bounds(const char *spec, const char *rest, const afsim_sweep_axis *axis,
+                                      double *start_out, double *stop_out, long *count_out, afsim_error *err) {
   if (!axis->numeric)
     return afsim_error_set(err, AFSIM_ERR_INPUT,
                            "--vary %s: %s is not a number key: list its values (%s=v1,v2,...)", spec, axis->name,
