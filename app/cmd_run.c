@@ -9,6 +9,7 @@
 #include "afsim/io.h"
 #include "afsim/preflight.h"
 #include "afsim/run.h"
+#include "afsim/run_stats.h"
 #include "cli.h"
 #include "commands.h"
 
@@ -121,14 +122,11 @@ static void run_json(const afsim_run_result *res, int lyapunov) {
   json_init(&j, stdout);
   json_begin_object(&j);
   json_ks(&j, "status", res->status);
-  json_kd(&j, "t_end", res->stats.t_end);
-  json_kl(&j, "steps", (long long)res->stats.steps);
-  json_kl(&j, "rejected", (long long)res->stats.rejected);
-  json_kl(&j, "rhs_evals", (long long)res->stats.rhs_evals);
-  json_kd(&j, "wall_s", res->stats.wall_s);
-  json_kd(&j, "A_min", res->A_min);
-  json_kd(&j, "A_max", res->A_max);
-  json_kd(&j, "I_mass_drift", res->I_mass_drift);
+  for (size_t i = 0; i < afsim_run_stat_count(); i++) { /* the one list of run statistics */
+    const afsim_run_stat *st = afsim_run_stat_at(i);
+    if (st->integer) json_kl(&j, st->name, (long long)st->get(res));
+    else json_kd(&j, st->name, st->get(res));
+  }
   json_kl(&j, "samples", res->samples);
   if (lyapunov) json_kd(&j, "lyapunov", res->lyapunov);
   json_ks_or_null(&j, "output", res->output[0] ? res->output : NULL);

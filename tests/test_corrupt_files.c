@@ -71,42 +71,11 @@ static afsim_status make_run(const char *path, afsim_error *err) {
   return afsim_simulate(&cfg, &opts, &res, err);
 }
 
-/* Every string attribute of every object (the root's config, status, version ... and
- * each dataset's units and long_name), read as afsim reads strings (h5u_read_attr_string_alloc,
- * which checks the global heap first). 1 if one was refused. */
-static herr_t read_string_attr(hid_t loc, const char *name, const H5A_info_t *info, void *data) {
-  (void)info;
-  hid_t a = H5Aopen(loc, name, H5P_DEFAULT), type = a >= 0 ? H5Aget_type(a) : -1;
-  int is_string = type >= 0 && H5Tget_class(type) == H5T_STRING;
-  if (type >= 0) H5Tclose(type);
-  if (a >= 0) H5Aclose(a);
-  char *s = NULL;
-  afsim_error e;
-  if (is_string && h5u_read_attr_string_alloc(loc, name, &s, "f", &e) != AFSIM_OK) *(int *)data = 1;
-  free(s);
-  return 0;
-}
-
-static herr_t read_object_strings(hid_t root, const char *name, const H5O_info_t *info, void *data) {
-  (void)info;
-  hid_t o = H5Oopen(root, name, H5P_DEFAULT);
-  if (o < 0) return *(int *)data = 1, 0;
-  hsize_t at = 0;
-  if (H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, &at, read_string_attr, data) < 0) *(int *)data = 1;
-  H5Oclose(o);
-  return 0;
-}
-
+/* Every string attribute of every object read as afsim reads strings (the library's
+ * afsim_h5_check_strings); 1 if any was refused. */
 static int read_all_strings(const char *path) {
-  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5Pset_metadata_read_attempts(fapl, 1);
-  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, fapl);
-  H5Pclose(fapl);
-  if (f < 0) return 1;
-  int refused = 0;
-  if (H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, read_object_strings, &refused) < 0) refused = 1;
-  H5Fclose(f);
-  return refused;
+  afsim_error e;
+  return afsim_h5_check_strings(path, &e) != AFSIM_OK;
 }
 
 /* Read everything a reader can, then the read-only part of --resume. 0: opened, 1: refused. */

@@ -133,11 +133,12 @@ void afsim_runfile_discard(afsim_runfile *rf);
 
 typedef struct afsim_runreader afsim_runreader;
 
-/* Check every variable-length string attribute of every object of the HDF5 file at path as
- * afsim's readers check the strings they read: the global heap collection holding it is as
- * HDF5 writes it (HDF5 1.10 trusts its sizes, and a flipped byte there crashes H5HG_read).
- * For callers that read a whole file with the HDF5 API themselves (the Python module).
- * AFSIM_ERR_INPUT "PATH: corrupt file: attribute NAME: ..." or "cannot open". */
+/* Read every string attribute of every object of the HDF5 file at path as afsim's readers
+ * read strings, each variable-length one after checking that the global heap collection
+ * holding it is as HDF5 writes it (HDF5 1.10 trusts its sizes, and a flipped byte there
+ * crashes H5HG_read). For callers that read a whole file with the HDF5 API themselves (the
+ * Python module) and for tests of damaged files. AFSIM_ERR_INPUT "PATH: corrupt file: ..."
+ * (an object or attribute that cannot be opened or read) or "cannot open". */
 afsim_status afsim_h5_check_strings(const char *path, afsim_error *err);
 
 /* Open a run file for reading. AFSIM_ERR_INPUT if it is not an afsim run (no

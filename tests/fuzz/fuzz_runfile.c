@@ -10,39 +10,11 @@
 #include "fuzz_common.h"
 #include "io/h5util.h"
 
-/* Every string attribute of every object, read as afsim reads strings (the global heap
- * collection checked first, h5u_check_vlen_attr). */
-static herr_t read_string_attr(hid_t loc, const char *name, const H5A_info_t *info, void *data) {
-  (void)info, (void)data;
-  hid_t a = H5Aopen(loc, name, H5P_DEFAULT), type = a >= 0 ? H5Aget_type(a) : -1;
-  int is_string = type >= 0 && H5Tget_class(type) == H5T_STRING;
-  if (type >= 0) H5Tclose(type);
-  if (a >= 0) H5Aclose(a);
-  char *s = NULL;
-  afsim_error e;
-  if (is_string) h5u_read_attr_string_alloc(loc, name, &s, "f", &e);
-  free(s);
-  return 0;
-}
-
-static herr_t read_object_strings(hid_t root, const char *name, const H5O_info_t *info, void *data) {
-  (void)info;
-  hid_t o = H5Oopen(root, name, H5P_DEFAULT);
-  if (o < 0) return 0;
-  hsize_t at = 0;
-  H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, &at, read_string_attr, data);
-  H5Oclose(o);
-  return 0;
-}
-
+/* Every string attribute of every object read as afsim reads strings (the global heap
+ * collection checked first: afsim_h5_check_strings). */
 static void read_all_strings(const char *path) {
-  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5Pset_metadata_read_attempts(fapl, 1);
-  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, fapl);
-  H5Pclose(fapl);
-  if (f < 0) return;
-  H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, read_object_strings, NULL);
-  H5Fclose(f);
+  afsim_error e;
+  afsim_h5_check_strings(path, &e);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
