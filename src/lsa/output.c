@@ -281,45 +281,45 @@ static void vline(afsim_figure *fig, double x, double lo, double hi, afsim_rgb c
   afsim_figure_line(fig, 2, vx, vy, colour, AFSIM_DASHED, 1.5);
 }
 
-afsim_status afsim_lsa_boundary_plot(const char *path, const afsim_lsa_problem *pb, const afsim_lsa_search *s,
-                                     int along, size_t count, const double *values, const afsim_lsa_boundary *b,
-                                     const afsim_lsa_fit *fit_stable, const afsim_lsa_fit *fit_oscillatory,
-                                     afsim_error *err) {
-  afsim_figure *fig;
-  afsim_status st = afsim_figure_open(&fig, path, 800, 600, 1, 1, err);
-  if (st != AFSIM_OK) return st;
-  const char *vary = lsa_param_label(s->param);
-  if (along < 0) {
-    enum { NS = 401 };
-    double x[NS], re[NS], im[NS], lo = 0, hi = 0;
-    afsim_lsa_problem work = *pb;
-    for (int i = 0; i < NS; i++) {
-      x[i] = s->from + (s->to - s->from) * i / (NS - 1);
-      afsim_lsa_set(&work, s->param, x[i]);
-      afsim_lsa_point pt;
-      afsim_lsa_classify(&work, &pt);
-      re[i] = pt.growth;
-      im[i] = pt.frequency;
-      lo = fmin(lo, fmin(re[i], im[i]));
-      hi = fmax(hi, fmax(re[i], im[i]));
-    }
-    double pad = 0.05 * (hi - lo > 0 ? hi - lo : 1);
-    char title[200];
-    snprintf(title, sizeof title, "leading eigenvalue; transitions at %s = %.6g, %.6g", vary, b->stable_to_unstable,
-             b->oscillatory_to_stationary);
-    afsim_figure_panel(fig, 0, 0, s->from, s->to, lo - pad, hi + pad, vary, "#gl", title, 0);
-    double zx[2] = {s->from, s->to}, zy[2] = {0, 0};
-    afsim_figure_line(fig, 2, zx, zy, AFSIM_BLACK, AFSIM_DOTTED, 1);
-    afsim_figure_line(fig, NS, x, re, AFSIM_BLUE, AFSIM_SOLID, 2);
-    afsim_figure_line(fig, NS, x, im, AFSIM_RED, AFSIM_SOLID, 2);
-    vline(fig, b->stable_to_unstable, lo - pad, hi + pad, AFSIM_BLACK);
-    vline(fig, b->oscillatory_to_stationary, lo - pad, hi + pad, AFSIM_GREY);
-    const char *labels[4] = {"Re #gl", "Im #gl", "stable | unstable", "oscillatory | stationary"};
-    const afsim_rgb colours[4] = {AFSIM_BLUE, AFSIM_RED, AFSIM_BLACK, AFSIM_GREY};
-    const int symbols[4] = {-1, -1, -1, -1};
-    afsim_figure_legend(fig, 4, labels, colours, symbols);
-    return afsim_figure_close(fig, err);
+/* The leading eigenvalue's real and imaginary parts along the search, its transitions marked; closes fig. */
+static afsim_status plot_eigenvalue_scan(afsim_figure *fig, const afsim_lsa_problem *pb, const afsim_lsa_search *s,
+                                         const char *vary, const afsim_lsa_boundary *b, afsim_error *err) {
+  enum { NS = 401 };
+  double x[NS], re[NS], im[NS], lo = 0, hi = 0;
+  afsim_lsa_problem work = *pb;
+  for (int i = 0; i < NS; i++) {
+    x[i] = s->from + (s->to - s->from) * i / (NS - 1);
+    afsim_lsa_set(&work, s->param, x[i]);
+    afsim_lsa_point pt;
+    afsim_lsa_classify(&work, &pt);
+    re[i] = pt.growth;
+    im[i] = pt.frequency;
+    lo = fmin(lo, fmin(re[i], im[i]));
+    hi = fmax(hi, fmax(re[i], im[i]));
   }
+  double pad = 0.05 * (hi - lo > 0 ? hi - lo : 1);
+  char title[200];
+  snprintf(title, sizeof title, "leading eigenvalue; transitions at %s = %.6g, %.6g", vary, b->stable_to_unstable,
+           b->oscillatory_to_stationary);
+  afsim_figure_panel(fig, 0, 0, s->from, s->to, lo - pad, hi + pad, vary, "#gl", title, 0);
+  double zx[2] = {s->from, s->to}, zy[2] = {0, 0};
+  afsim_figure_line(fig, 2, zx, zy, AFSIM_BLACK, AFSIM_DOTTED, 1);
+  afsim_figure_line(fig, NS, x, re, AFSIM_BLUE, AFSIM_SOLID, 2);
+  afsim_figure_line(fig, NS, x, im, AFSIM_RED, AFSIM_SOLID, 2);
+  vline(fig, b->stable_to_unstable, lo - pad, hi + pad, AFSIM_BLACK);
+  vline(fig, b->oscillatory_to_stationary, lo - pad, hi + pad, AFSIM_GREY);
+  const char *labels[4] = {"Re #gl", "Im #gl", "stable | unstable", "oscillatory | stationary"};
+  const afsim_rgb colours[4] = {AFSIM_BLUE, AFSIM_RED, AFSIM_BLACK, AFSIM_GREY};
+  const int symbols[4] = {-1, -1, -1, -1};
+  afsim_figure_legend(fig, 4, labels, colours, symbols);
+  return afsim_figure_close(fig, err);
+}
+
+/* The transitions found at each value of the along parameter, with their line fits; closes fig. */
+static afsim_status plot_boundaries_along(afsim_figure *fig, const afsim_lsa_search *s, const char *vary, int along,
+                                          size_t count, const double *values, const afsim_lsa_boundary *b,
+                                          const afsim_lsa_fit *fit_stable, const afsim_lsa_fit *fit_oscillatory,
+                                          afsim_error *err) {
   double *su = malloc(count * sizeof *su), *os = malloc(count * sizeof *os);
   if (!su || !os) {
     free(su);
@@ -365,4 +365,16 @@ afsim_status afsim_lsa_boundary_plot(const char *path, const afsim_lsa_problem *
   free(su);
   free(os);
   return afsim_figure_close(fig, err);
+}
+
+afsim_status afsim_lsa_boundary_plot(const char *path, const afsim_lsa_problem *pb, const afsim_lsa_search *s,
+                                     int along, size_t count, const double *values, const afsim_lsa_boundary *b,
+                                     const afsim_lsa_fit *fit_stable, const afsim_lsa_fit *fit_oscillatory,
+                                     afsim_error *err) {
+  afsim_figure *fig;
+  afsim_status st = afsim_figure_open(&fig, path, 800, 600, 1, 1, err);
+  if (st != AFSIM_OK) return st;
+  const char *vary = lsa_param_label(s->param);
+  if (along < 0) return plot_eigenvalue_scan(fig, pb, s, vary, b, err);
+  return plot_boundaries_along(fig, s, vary, along, count, values, b, fit_stable, fit_oscillatory, err);
 }

@@ -42,17 +42,16 @@ static double axis_value(const afsim_lsa_axis *a, size_t i) {
   return a->start + (a->stop - a->start) * (double)i / (a->count - 1);
 }
 
-afsim_status afsim_lsa_phase_compute(const afsim_lsa_problem *pb, const afsim_lsa_axis *xa,
-                                     const afsim_lsa_axis *ya, int threads, double tol, afsim_lsa_phase **out,
-                                     afsim_error *err) {
-  *out = NULL;
+/* The axes, the tolerance (0: the default 1e-8) and the problem at the box's four corners. */
+static afsim_status check_phase_input(const afsim_lsa_problem *pb, const afsim_lsa_axis *xa,
+                                      const afsim_lsa_axis *ya, double *tol, afsim_error *err) {
   afsim_status st;
   if ((st = check_axis(xa, "x", err)) != AFSIM_OK) return st;
   if ((st = check_axis(ya, "y", err)) != AFSIM_OK) return st;
   if (xa->param == ya->param)
     return afsim_error_set(err, AFSIM_ERR_INPUT, "--x and --y are both %s", afsim_lsa_param_name(xa->param));
-  if (tol == 0) tol = 1e-8;
-  if (!(tol > 0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "tolerance %g: must be > 0", tol);
+  if (*tol == 0) *tol = 1e-8;
+  if (!(*tol > 0)) return afsim_error_set(err, AFSIM_ERR_INPUT, "tolerance %g: must be > 0", *tol);
   /* every constraint on a parameter is an interval, so checking the corners checks the box */
   for (int c = 0; c < 4; c++) {
     afsim_lsa_problem work = *pb;
@@ -64,7 +63,12 @@ afsim_status afsim_lsa_phase_compute(const afsim_lsa_problem *pb, const afsim_ls
       return afsim_error_set(err, AFSIM_ERR_INPUT, "at %s = %g, %s = %g: %s", afsim_lsa_param_name(xa->param), xv,
                              afsim_lsa_param_name(ya->param), yv, e.msg);
   }
-  double t0 = omp_get_wtime();
+  return AFSIM_OK;
+}
+
+/* An empty phase diagram on the axes' grid: its arrays allocated, the axis values filled in. */
+static afsim_status phase_alloc(const afsim_lsa_axis *xa, const afsim_lsa_axis *ya, double tol,
+                                afsim_lsa_phase **out, afsim_error *err) {
   size_t nx = (size_t)xa->count, ny = (size_t)ya->count, np = nx * ny;
   afsim_lsa_phase *ph = calloc(1, sizeof *ph);
   if (!ph) return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
@@ -90,8 +94,14 @@ afsim_status afsim_lsa_phase_compute(const afsim_lsa_problem *pb, const afsim_ls
   }
   for (size_t i = 0; i < nx; i++) ph->x[i] = axis_value(xa, i);
   for (size_t j = 0; j < ny; j++) ph->y[j] = axis_value(ya, j);
-  int nthreads = threads > 0 ? threads : omp_get_max_threads();
+  *out = ph;
+  return AFSIM_OK;
+}
 
+/* The class, growth rate and frequency at every grid point, and the counts of each class. */
+static void classify_grid(const afsim_lsa_problem *pb, const afsim_lsa_axis *xa, const afsim_lsa_axis *ya,
+                          int nthreads, afsim_lsa_phase *ph) {
+  size_t nx = ph->nx, np = ph->nx * ph->ny;
   /* the grid: every point is independent */
   long counts[3] = {0, 0, 0}, mixed = 0;
 #pragma omp parallel num_threads(nthreads) reduction(+ : mixed)
@@ -117,7 +127,12 @@ afsim_status afsim_lsa_phase_compute(const afsim_lsa_problem *pb, const afsim_ls
   }
   for (int c = 0; c < 3; c++) ph->counts[c] = counts[c];
   ph->mixed_count = mixed;
+}
 
+/* The transitions along every column (in y) and every row (in x) of the classified grid. */
+static void find_boundaries(const afsim_lsa_problem *pb, const afsim_lsa_axis *xa, const afsim_lsa_axis *ya,
+                            int nthreads, double tol, afsim_lsa_phase *ph) {
+  size_t nx = ph->nx, ny = ph->ny;
   /* boundaries: bisection between neighbouring grid points of different class, along
    * each column (in y) and each row (in x) */
 #pragma omp parallel num_threads(nthreads)
@@ -140,6 +155,20 @@ afsim_status afsim_lsa_phase_compute(const afsim_lsa_problem *pb, const afsim_ls
       }
     }
   }
+}
+
+afsim_status afsim_lsa_phase_compute(const afsim_lsa_problem *pb, const afsim_lsa_axis *xa,
+                                     const afsim_lsa_axis *ya, int threads, double tol, afsim_lsa_phase **out,
+                                     afsim_error *err) {
+  *out = NULL;
+  afsim_status st;
+  if ((st = check_phase_input(pb, xa, ya, &tol, err)) != AFSIM_OK) return st;
+  double t0 = omp_get_wtime();
+  afsim_lsa_phase *ph = NULL;
+  if ((st = phase_alloc(xa, ya, tol, &ph, err)) != AFSIM_OK) return st;
+  int nthreads = threads > 0 ? threads : omp_get_max_threads();
+  classify_grid(pb, xa, ya, nthreads, ph);
+  find_boundaries(pb, xa, ya, nthreads, tol, ph);
   ph->wall_s = omp_get_wtime() - t0;
   *out = ph;
   return AFSIM_OK;
