@@ -359,6 +359,122 @@ static afsim_status close_output(run_ctx *c, const char *status, afsim_error *er
   return st;
 }
 
+/* Sizes and buffers of a run, the field's cosine table, the initial data in *u_out and the
+ * linear eigenvalues; the caller frees *u_out, *ini_out and the buffers, also on failure. */
+static afsim_status prepare_run(run_ctx *c, double **u_out, char **ini_out, afsim_error *err) {
+  const afsim_config *cfg = c->cfg;
+  const afsim_galerkin_run_opts *opts = c->opts;
+  const int M = c->M;
+  const size_t n = c->n = afsim_galerkin_state_len(c->g);
+  const double T = cfg->time.T, every = cfg->output.every;
+  c->transient = isnan(opts->transient) ? 0.5 * T : opts->transient;
+  c->store_all = opts->png_prefix != NULL || opts->compare_pde;
+  c->cap = (size_t)floor(T / every + 1e-9) + 3;
+  if (!c->store_all) c->cap = (size_t)fmin(floor(fmax(T - c->transient, 0) / every + 1e-9) + 3, REGIME_MAX_SAMPLES);
+  double *u = *u_out = calloc(n, sizeof *u);
+  c->t_hist = malloc(c->cap * sizeof(double));
+  c->u_hist = malloc(c->cap * n * sizeof(double));
+  c->cos_table = malloc(FIELD_POINTS * (size_t)M * sizeof(double));
+  char *ini = *ini_out = afsim_config_to_ini(cfg);
+  c->config_text = ini;
+  if (!u || !c->t_hist || !c->u_hist || !c->cos_table || !ini)
+    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory for %zu samples of %d modes", c->cap, M);
+  for (size_t j = 0; j < FIELD_POINTS; j++)
+    for (int n = 1; n <= M; n++)
+      c->cos_table[j * (size_t)M + n - 1] = cos(afsim_galerkin_wavenumber(c->g, n) * cfg->domain.L * (double)j / FIELD_POINTS);
+  if (opts->u0) memcpy(u, opts->u0, n * sizeof *u);
+  else u[0] = 0.01; /* the default initial data: A_1 = 0.01 */
+  return afsim_galerkin_linear_eigenvalues(c->g, c->res->lin_re, c->res->lin_im, err);
+}
+
+/* The figures of a finished or blown-up run (st: the run's status so far); returns the new status,
+ * a figure's failure replacing a success (its message in *run_err). */
+static afsim_status draw_figures(run_ctx *c, afsim_status st, afsim_error *run_err) {
+  const size_t n = c->n;
+  if (!((st == AFSIM_OK || st == AFSIM_ERR_RUN) && c->opts->png_prefix && c->count >= 2)) return st;
+  /* a blown-up run is drawn up to its last sample too */
+  afsim_error ferr;
+  /* a blown-up run: its whole trajectory, up to the first sample with an amplitude above
+   * 10 max(A0, I0) (the last samples before a blow-up would fill the axes) */
+  double t_fig = st == AFSIM_OK ? c->transient : 0;
+  size_t n_fig = c->count;
+  if (st != AFSIM_OK) {
+    const double bound = 10 * fmax(c->cfg->model.A0, c->cfg->model.I0);
+    for (size_t k = 0; k < c->count && n_fig == c->count; k++)
+      for (size_t r = 0; r < n; r++)
+        if (fabs(c->u_hist[k * n + r]) > bound) n_fig = k;
+    if (n_fig < 2) n_fig = c->count < 2 ? c->count : 2;
+  }
+  afsim_status fst = afsim_galerkin_figures(c->g, c->opts->png_prefix, n_fig, c->t_hist, c->u_hist, t_fig, &ferr);
+  if (st == AFSIM_OK && fst != AFSIM_OK) {
+    st = fst;
+    *run_err = ferr;
+  }
+  return st;
+}
+
+/* Closes the result file (if any) with the run's status as text; returns the new status, a
+ * failure to close replacing a success (its message in *run_err). */
+static afsim_status finish_output(run_ctx *c, afsim_status st, afsim_error *run_err) {
+  if (!c->out) return st;
+  char status[AFSIM_MSG_LEN + 16];
+  if (st == AFSIM_OK) snprintf(status, sizeof status, "complete");
+  else if (st == AFSIM_INTERRUPTED) snprintf(status, sizeof status, "interrupted");
+  else snprintf(status, sizeof status, "failed: %.*s", AFSIM_MSG_LEN - 1, run_err->msg);
+  afsim_error cerr;
+  afsim_status cst = close_output(c, status, &cerr);
+  if (st == AFSIM_OK && cst != AFSIM_OK) {
+    st = cst;
+    *run_err = cerr;
+  }
+  return st;
+}
+
+/* Integrates from u, fills the result (final state, regime), then the PDE comparison, the
+ * figures and the result file's status. */
+static afsim_status run_and_report(run_ctx *c, const afsim_stepper_type *stepper, double *u, afsim_error *err) {
+  const afsim_config *cfg = c->cfg;
+  afsim_galerkin_run_result *res = c->res;
+  const int M = c->M;
+  const size_t n = c->n;
+  afsim_driver_opts dopt = {.stepper = stepper, .t0 = 0, .T = cfg->time.T, .dt = cfg->time.dt,
+                            .every = cfg->output.every, .first_sample_index = 0, .sample_at_start = 1,
+                            .rtol = cfg->time.rtol, .atol = cfg->time.atol, .stop = &c->stop_any,
+                            .h_min = GALERKIN_H_MIN};
+  afsim_observer obs = {.ctx = c, .sample = on_sample, .progress = on_progress};
+  afsim_error run_err;
+  afsim_error_clear(&run_err);
+  afsim_status st = afsim_integrate(afsim_galerkin_system(c->g), u, &dopt, &obs, &res->stats, NULL, &run_err);
+  if (st == AFSIM_INTERRUPTED && c->runaway) {
+    st = afsim_error_set(&run_err, AFSIM_ERR_RUN,
+                         "t = %.6g: the step size fell to %.3g (below %g): the truncation runs away", c->runaway_t,
+                         c->runaway_h, GALERKIN_H_MIN);
+  }
+  afsim_galerkin_strain_rate(c->g, u, res->eps);
+  memcpy(res->a, u, (size_t)M * sizeof *u);
+  memcpy(res->i, u + M, (size_t)M * sizeof *u);
+  res->a0 = n > 2 * (size_t)M ? u[2 * M] : 0;
+  unroll_ring(c);
+  if (st == AFSIM_OK) judge(c->t_hist, c->u_hist, c->count, n, c->transient, c->scale, &res->regime);
+  else if (st == AFSIM_ERR_RUN) res->regime.regime = AFSIM_REGIME_DIVERGED; /* blow-up */
+  if (st != AFSIM_OK) res->regime.mismatch = NAN;
+  res->t_final = res->stats.t_end; /* the time of the state in res->a, res->i (the last good one) */
+  if ((st == AFSIM_OK || st == AFSIM_ERR_RUN) && c->opts->compare_pde && c->count >= 1) {
+    /* the PDE runs also when the truncation blew up: that is a result to compare */
+    afsim_error perr;
+    afsim_status pst = compare_with_pde(c, &dopt, &perr);
+    if (pst != AFSIM_OK) {
+      st = pst;
+      run_err = perr;
+    }
+  }
+  st = draw_figures(c, st, &run_err);
+  st = finish_output(c, st, &run_err);
+  if (st != AFSIM_OK && err) *err = run_err;
+  if (st == AFSIM_INTERRUPTED && err) afsim_error_set(err, st, "interrupted at t = %g", res->stats.t_end);
+  return st;
+}
+
 afsim_status afsim_galerkin_simulate(const afsim_config *cfg, const afsim_galerkin_run_opts *opts,
                                      afsim_galerkin_run_result *res, afsim_error *err) {
   memset(res, 0, sizeof *res);
@@ -375,96 +491,10 @@ afsim_status afsim_galerkin_simulate(const afsim_config *cfg, const afsim_galerk
   afsim_status st = afsim_galerkin_create(&c.g, &cfg->model, cfg->domain.L, opts->modes, opts->variant,
                                          opts->mean ? AFSIM_GALERKIN_MEAN : 0, err);
   if (st != AFSIM_OK) return st;
-  const int M = c.M;
-  const size_t n = c.n = afsim_galerkin_state_len(c.g);
-  const double T = cfg->time.T, every = cfg->output.every;
-  c.transient = isnan(opts->transient) ? 0.5 * T : opts->transient;
-  c.store_all = opts->png_prefix != NULL || opts->compare_pde;
-  c.cap = (size_t)floor(T / every + 1e-9) + 3;
-  if (!c.store_all) c.cap = (size_t)fmin(floor(fmax(T - c.transient, 0) / every + 1e-9) + 3, REGIME_MAX_SAMPLES);
-  double *u = calloc(n, sizeof *u);
-  c.t_hist = malloc(c.cap * sizeof(double));
-  c.u_hist = malloc(c.cap * n * sizeof(double));
-  c.cos_table = malloc(FIELD_POINTS * (size_t)M * sizeof(double));
-  char *ini = afsim_config_to_ini(cfg);
-  c.config_text = ini;
-  if (!u || !c.t_hist || !c.u_hist || !c.cos_table || !ini) {
-    st = afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory for %zu samples of %d modes", c.cap, M);
-    goto done;
-  }
-  for (size_t j = 0; j < FIELD_POINTS; j++)
-    for (int n = 1; n <= M; n++)
-      c.cos_table[j * (size_t)M + n - 1] = cos(afsim_galerkin_wavenumber(c.g, n) * cfg->domain.L * (double)j / FIELD_POINTS);
-  if (opts->u0) memcpy(u, opts->u0, n * sizeof *u);
-  else u[0] = 0.01; /* the default initial data: A_1 = 0.01 */
-  if ((st = afsim_galerkin_linear_eigenvalues(c.g, res->lin_re, res->lin_im, err)) != AFSIM_OK) goto done;
-
-  afsim_driver_opts dopt = {.stepper = stepper, .t0 = 0, .T = T, .dt = cfg->time.dt, .every = every,
-                            .first_sample_index = 0, .sample_at_start = 1, .rtol = cfg->time.rtol,
-                            .atol = cfg->time.atol, .stop = &c.stop_any, .h_min = GALERKIN_H_MIN};
-  afsim_observer obs = {.ctx = &c, .sample = on_sample, .progress = on_progress};
-  afsim_error run_err;
-  afsim_error_clear(&run_err);
-  st = afsim_integrate(afsim_galerkin_system(c.g), u, &dopt, &obs, &res->stats, NULL, &run_err);
-  if (st == AFSIM_INTERRUPTED && c.runaway) {
-    st = afsim_error_set(&run_err, AFSIM_ERR_RUN,
-                         "t = %.6g: the step size fell to %.3g (below %g): the truncation runs away", c.runaway_t,
-                         c.runaway_h, GALERKIN_H_MIN);
-  }
-  afsim_galerkin_strain_rate(c.g, u, res->eps);
-  memcpy(res->a, u, (size_t)M * sizeof *u);
-  memcpy(res->i, u + M, (size_t)M * sizeof *u);
-  res->a0 = n > 2 * (size_t)M ? u[2 * M] : 0;
-  unroll_ring(&c);
-  if (st == AFSIM_OK) judge(c.t_hist, c.u_hist, c.count, n, c.transient, c.scale, &res->regime);
-  else if (st == AFSIM_ERR_RUN) res->regime.regime = AFSIM_REGIME_DIVERGED; /* blow-up */
-  if (st != AFSIM_OK) res->regime.mismatch = NAN;
-  res->t_final = res->stats.t_end; /* the time of the state in res->a, res->i (the last good one) */
-  if ((st == AFSIM_OK || st == AFSIM_ERR_RUN) && opts->compare_pde && c.count >= 1) {
-    /* the PDE runs also when the truncation blew up: that is a result to compare */
-    afsim_error perr;
-    afsim_status pst = compare_with_pde(&c, &dopt, &perr);
-    if (pst != AFSIM_OK) {
-      st = pst;
-      run_err = perr;
-    }
-  }
-  if ((st == AFSIM_OK || st == AFSIM_ERR_RUN) && opts->png_prefix && c.count >= 2) {
-    /* a blown-up run is drawn up to its last sample too */
-    afsim_error ferr;
-    /* a blown-up run: its whole trajectory, up to the first sample with an amplitude above
-     * 10 max(A0, I0) (the last samples before a blow-up would fill the axes) */
-    double t_fig = st == AFSIM_OK ? c.transient : 0;
-    size_t n_fig = c.count;
-    if (st != AFSIM_OK) {
-      const double bound = 10 * fmax(cfg->model.A0, cfg->model.I0);
-      for (size_t k = 0; k < c.count && n_fig == c.count; k++)
-        for (size_t r = 0; r < n; r++)
-          if (fabs(c.u_hist[k * n + r]) > bound) n_fig = k;
-      if (n_fig < 2) n_fig = c.count < 2 ? c.count : 2;
-    }
-    afsim_status fst = afsim_galerkin_figures(c.g, opts->png_prefix, n_fig, c.t_hist, c.u_hist, t_fig, &ferr);
-    if (st == AFSIM_OK && fst != AFSIM_OK) {
-      st = fst;
-      run_err = ferr;
-    }
-  }
-
-  if (c.out) {
-    char status[AFSIM_MSG_LEN + 16];
-    if (st == AFSIM_OK) snprintf(status, sizeof status, "complete");
-    else if (st == AFSIM_INTERRUPTED) snprintf(status, sizeof status, "interrupted");
-    else snprintf(status, sizeof status, "failed: %.*s", AFSIM_MSG_LEN - 1, run_err.msg);
-    afsim_error cerr;
-    afsim_status cst = close_output(&c, status, &cerr);
-    if (st == AFSIM_OK && cst != AFSIM_OK) {
-      st = cst;
-      run_err = cerr;
-    }
-  }
-  if (st != AFSIM_OK && err) *err = run_err;
-  if (st == AFSIM_INTERRUPTED && err) afsim_error_set(err, st, "interrupted at t = %g", res->stats.t_end);
-done:
+  double *u = NULL;
+  char *ini = NULL;
+  st = prepare_run(&c, &u, &ini, err);
+  if (st == AFSIM_OK) st = run_and_report(&c, stepper, u, err);
   if (c.out) afsim_h5out_discard(c.out);
   free(u);
   free(c.t_hist);
