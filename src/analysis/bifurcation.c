@@ -363,12 +363,10 @@ static void linear_threshold(const afsim_config *base, const char *key, double l
   snprintf(res->linear_class, sizeof res->linear_class, "%s", afsim_lsa_class_name(pt.cls));
 }
 
-afsim_status afsim_bifurcation_run(const afsim_config *base, const afsim_bifurcation_opts *o,
-                                   afsim_bifurcation_result *res, afsim_error *err) {
-  memset(res, 0, sizeof *res);
-  res->onset = res->onset_slope = res->onset_growth = res->onset_growth_slope = res->onset_amplitude = NAN;
-  res->onset_uncertainty = NAN;
-  res->onset_method = "none";
+/* The run's inputs (1D, a known key, increasing values, the transient inside the run); fills the
+ * site (nearest output grid point) and the transient. */
+static afsim_status check_bifurcation_input(const afsim_config *base, const afsim_bifurcation_opts *o,
+                                            afsim_bifurcation_result *res, afsim_error *err) {
   if (base->domain.dim != 1) return afsim_error_set(err, AFSIM_ERR_INPUT, "bifurcation: 1D runs only (domain.dim = 1)");
   if (!o->key || afsim_config_find_key(o->key, err) < 0)
     return afsim_error_set(err, AFSIM_ERR_INPUT, "bifurcation: unknown parameter '%s'", o->key ? o->key : "");
@@ -386,11 +384,14 @@ afsim_status afsim_bifurcation_run(const afsim_config *base, const afsim_bifurca
   if (!(res->transient >= 0 && res->transient < T))
     return afsim_error_set(err, AFSIM_ERR_INPUT, "bifurcation: transient %g must be in [0, time.T = %g)",
                            res->transient, T);
-  size_t n = o->nvalues;
-  res->points = calloc(n, sizeof *res->points);
-  if (!res->points) return afsim_error_set(err, AFSIM_ERR_NOMEM, "bifurcation: out of memory");
-  res->npoints = n;
-  size_t cap = (size_t)ceil(T / base->output.every) + 3;
+  return AFSIM_OK;
+}
+
+/* One simulation per value into res->points, in parallel; the first failure's status and message. */
+static afsim_status run_points(const afsim_config *base, const afsim_bifurcation_opts *o,
+                               afsim_bifurcation_result *res, afsim_error *err) {
+  const size_t n = res->npoints;
+  size_t cap = (size_t)ceil(base->time.T / base->output.every) + 3;
   int threads = o->threads > 0 ? o->threads : omp_get_max_threads();
   if ((size_t)threads > n) threads = (int)n;
   afsim_status first_rc = AFSIM_OK;
@@ -433,71 +434,74 @@ afsim_status afsim_bifurcation_run(const afsim_config *base, const afsim_bifurca
     free(kind);
     free(where);
   }
-  if (first_rc != AFSIM_OK) {
-    if (err) *err = first_err;
-    afsim_bifurcation_free(res);
-    return first_rc;
-  }
-  double *p = calloc(n, sizeof(double)), *amp = calloc(n, sizeof(double));
-  unsigned char *usable = calloc(n, 1);
-  if (!p || !amp || !usable) {
-    free(p);
-    free(amp);
-    free(usable);
-    afsim_bifurcation_free(res);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "bifurcation: out of memory");
-  }
-  for (size_t i = 0; i < n; i++) {
-    afsim_bifurcation_point *pt = &res->points[i];
-    p[i] = pt->value;
-    amp[i] = pt->amplitude;
-    pt->saturated = !pt->failed && pt->decay >= 0.9 && pt->decay <= 1.1 && pt->amplitude > o->amp_floor;
-    usable[i] = (unsigned char)pt->saturated;
-  }
-  size_t npts = o->fit_points ? o->fit_points : 4;
-  afsim_error fit_err;
-  afsim_hopf_onset_fit(p, amp, usable, n, o->amp_floor, npts, &res->onset_amplitude, &res->onset_slope,
-                       &res->onset_used, &fit_err);
-  size_t amp_used = res->onset_used;
+  if (first_rc != AFSIM_OK && err) *err = first_err;
+  return first_rc;
+}
 
+/* Per-value work arrays of the onset estimates. */
+typedef struct onset_work {
+  double *p, *amp;        /* the parameter values and the saturated amplitudes */
+  unsigned char *usable;  /* saturated points, those the amplitude fit may use */
+  double *g, *g2, *g0;    /* envelope rates: the estimate, later half windows, no band correction */
+} onset_work;
+
+/* Frees the work arrays (any of them may be NULL). */
+static void onset_work_free(onset_work *w) {
+  free(w->g);
+  free(w->g2);
+  free(w->g0);
+  free(w->p);
+  free(w->amp);
+  free(w->usable);
+}
+
+/* Marks the saturated points (a steady oscillation above amp_floor) and fills p, amp, usable. */
+static void mark_saturated(const afsim_bifurcation_opts *o, afsim_bifurcation_result *res, onset_work *w) {
+  for (size_t i = 0; i < res->npoints; i++) {
+    afsim_bifurcation_point *pt = &res->points[i];
+    w->p[i] = pt->value;
+    w->amp[i] = pt->amplitude;
+    pt->saturated = !pt->failed && pt->decay >= 0.9 && pt->decay <= 1.1 && pt->amplitude > o->amp_floor;
+    w->usable[i] = (unsigned char)pt->saturated;
+  }
+}
+
+/* Each point's envelope growth rate (and its two variants in g2, g0) and its regime label. */
+static void envelope_growth_rates(afsim_bifurcation_result *res, double T, onset_work *w) {
+  const size_t n = res->npoints;
   /* the envelope rates over the linear regime: r below 1/10 of the largest envelope of all the
    * runs after t0 (the saturated level far above the onset) */
   double t0 = fmin(20.0, 0.1 * T), rmax = 0;
   for (size_t i = 0; i < n; i++)
     for (size_t k = 0; k < res->points[i].nenvelope; k++)
       if (res->points[i].envelope_t[k] >= t0 && res->points[i].envelope[k] > rmax) rmax = res->points[i].envelope[k];
-  double *g = malloc(n * sizeof(double)), *g2 = malloc(n * sizeof(double)), *g0 = malloc(n * sizeof(double));
-  if (!g || !g2 || !g0) {
-    free(p);
-    free(amp);
-    free(usable);
-    free(g);
-    free(g2);
-    free(g0);
-    afsim_bifurcation_free(res);
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "bifurcation: out of memory");
-  }
   for (size_t i = 0; i < n; i++) {
     afsim_bifurcation_point *pt = &res->points[i];
     double se2, w0, w1;
     pt->growth_t0 = pt->growth_t1 = NAN;
     envelope_rate(pt, t0, 0.1 * rmax, 0.25, 0, &pt->growth, &pt->growth_se, &pt->growth_t0, &pt->growth_t1);
-    envelope_rate(pt, t0, 0.1 * rmax, 0.25, 1, &g2[i], &se2, &w0, &w1);
-    envelope_rate(pt, t0, 0.1 * rmax, 0.0, 0, &g0[i], &se2, &w0, &w1);
-    g[i] = pt->failed ? NAN : pt->growth;
-    if (pt->failed) g2[i] = g0[i] = NAN;
+    envelope_rate(pt, t0, 0.1 * rmax, 0.25, 1, &w->g2[i], &se2, &w0, &w1);
+    envelope_rate(pt, t0, 0.1 * rmax, 0.0, 0, &w->g0[i], &se2, &w0, &w1);
+    w->g[i] = pt->failed ? NAN : pt->growth;
+    if (pt->failed) w->g2[i] = w->g0[i] = NAN;
     const char *regime = pt->failed ? "failed"
                          : pt->saturated ? "saturated"
                          : (isfinite(pt->growth) ? pt->growth > 0 : pt->decay > 1) ? "growing"
                                                                                     : "decaying";
     snprintf(pt->regime, sizeof pt->regime, "%s", regime);
   }
+}
+
+/* The onset where the growth rates cross zero (res->onset_growth, its slope and points used);
+ * returns its uncertainty. */
+static double growth_onset(afsim_bifurcation_result *res, const onset_work *w, size_t npts) {
+  const size_t n = res->npoints;
   double slope2, se2;
   size_t used2;
-  res->onset_growth = onset_from_rates(p, g, n, npts, &res->onset_growth_slope, &se2, &res->onset_used);
+  res->onset_growth = onset_from_rates(w->p, w->g, n, npts, &res->onset_growth_slope, &se2, &res->onset_used);
   double se_fit = se2;
-  double onset_half = onset_from_rates(p, g2, n, npts, &slope2, &se2, &used2);
-  double onset_one_mode = onset_from_rates(p, g0, n, npts, &slope2, &se2, &used2);
+  double onset_half = onset_from_rates(w->p, w->g2, n, npts, &slope2, &se2, &used2);
+  double onset_one_mode = onset_from_rates(w->p, w->g0, n, npts, &slope2, &se2, &used2);
   /* the envelope estimate; uncertainty: the fit's standard error, the change when every window
    * is halved (its later half: transients not yet gone) and the change without the band's
    * t^(-1/4) (a box between one mode and a continuum) */
@@ -512,12 +516,13 @@ afsim_status afsim_bifurcation_run(const afsim_config *base, const afsim_bifurca
       }
     u_growth = known ? sqrt(sum) : NAN;
   }
-  /* the saturated amplitudes' estimate; uncertainty: its standard error and the change when the
-   * fit moves one saturated value up (curvature: amplitude^2 is linear only near the onset) */
-  double se_amp, se_amp2, u_amp = NAN;
-  double pc_amp = amplitude_onset(p, amp, usable, n, o->amp_floor, 0, npts, &se_amp);
-  double pc_amp2 = amplitude_onset(p, amp, usable, n, o->amp_floor, 1, npts, &se_amp2);
-  if (isfinite(pc_amp) && isfinite(se_amp) && isfinite(pc_amp2)) u_amp = hypot(se_amp, pc_amp - pc_amp2);
+  return u_growth;
+}
+
+/* res->onset from the growth-rate estimate and the saturated amplitudes' pc_amp (uncertainties
+ * u_growth, u_amp), or from whichever of them exists; amp_used: the points of the Hopf fit. */
+static void combine_onsets(afsim_bifurcation_result *res, double u_growth, double pc_amp, double u_amp,
+                           size_t amp_used) {
   /* combined: inverse-variance mean of the two, its uncertainty scaled up by sqrt(chi^2) when
    * they disagree by more than their uncertainties (the Birge ratio) */
   int have_g = isfinite(res->onset_growth) && isfinite(u_growth) && u_growth > 0;
@@ -538,12 +543,54 @@ afsim_status afsim_bifurcation_run(const afsim_config *base, const afsim_bifurca
     res->onset_used = amp_used;
     res->onset_uncertainty = u_amp;
   }
-  free(g);
-  free(g2);
-  free(g0);
-  free(p);
-  free(amp);
-  free(usable);
+}
+
+/* The Hopf onset of the simulated points: from the saturated amplitudes, from the envelope
+ * growth rates, and the two combined (T: the runs' length). */
+static afsim_status estimate_onset(const afsim_bifurcation_opts *o, double T, afsim_bifurcation_result *res,
+                                   afsim_error *err) {
+  const size_t n = res->npoints;
+  onset_work w = {.p = calloc(n, sizeof(double)), .amp = calloc(n, sizeof(double)), .usable = calloc(n, 1),
+                  .g = malloc(n * sizeof(double)), .g2 = malloc(n * sizeof(double)), .g0 = malloc(n * sizeof(double))};
+  if (!w.p || !w.amp || !w.usable || !w.g || !w.g2 || !w.g0) {
+    onset_work_free(&w);
+    return afsim_error_set(err, AFSIM_ERR_NOMEM, "bifurcation: out of memory");
+  }
+  mark_saturated(o, res, &w);
+  size_t npts = o->fit_points ? o->fit_points : 4;
+  afsim_error fit_err;
+  afsim_hopf_onset_fit(w.p, w.amp, w.usable, n, o->amp_floor, npts, &res->onset_amplitude, &res->onset_slope,
+                       &res->onset_used, &fit_err);
+  size_t amp_used = res->onset_used;
+  envelope_growth_rates(res, T, &w);
+  double u_growth = growth_onset(res, &w, npts);
+  /* the saturated amplitudes' estimate; uncertainty: its standard error and the change when the
+   * fit moves one saturated value up (curvature: amplitude^2 is linear only near the onset) */
+  double se_amp, se_amp2, u_amp = NAN;
+  double pc_amp = amplitude_onset(w.p, w.amp, w.usable, n, o->amp_floor, 0, npts, &se_amp);
+  double pc_amp2 = amplitude_onset(w.p, w.amp, w.usable, n, o->amp_floor, 1, npts, &se_amp2);
+  if (isfinite(pc_amp) && isfinite(se_amp) && isfinite(pc_amp2)) u_amp = hypot(se_amp, pc_amp - pc_amp2);
+  combine_onsets(res, u_growth, pc_amp, u_amp, amp_used);
+  onset_work_free(&w);
+  return AFSIM_OK;
+}
+
+afsim_status afsim_bifurcation_run(const afsim_config *base, const afsim_bifurcation_opts *o,
+                                   afsim_bifurcation_result *res, afsim_error *err) {
+  memset(res, 0, sizeof *res);
+  res->onset = res->onset_slope = res->onset_growth = res->onset_growth_slope = res->onset_amplitude = NAN;
+  res->onset_uncertainty = NAN;
+  res->onset_method = "none";
+  afsim_status rc = check_bifurcation_input(base, o, res, err);
+  if (rc != AFSIM_OK) return rc;
+  size_t n = o->nvalues;
+  res->points = calloc(n, sizeof *res->points);
+  if (!res->points) return afsim_error_set(err, AFSIM_ERR_NOMEM, "bifurcation: out of memory");
+  res->npoints = n;
+  if ((rc = run_points(base, o, res, err)) != AFSIM_OK || (rc = estimate_onset(o, base->time.T, res, err)) != AFSIM_OK) {
+    afsim_bifurcation_free(res);
+    return rc;
+  }
   linear_threshold(base, o->key, o->values[0], o->values[n - 1], res);
   res->onset_disagrees = isfinite(res->onset) && isfinite(res->linear_threshold) &&
                          !(fabs(res->onset - res->linear_threshold) <= res->onset_uncertainty);
