@@ -387,6 +387,16 @@ static afsim_status prepare_run(run_ctx *c, double **u_out, char **ini_out, afsi
   return afsim_galerkin_linear_eigenvalues(c->g, c->res->lin_re, c->res->lin_im, err);
 }
 
+/* The status after a later step: its failure (message later_err, copied to *run_err) replaces a success. */
+static afsim_status keep_first_failure(afsim_status st, afsim_status later, const afsim_error *later_err,
+                                       afsim_error *run_err) {
+  if (st == AFSIM_OK && later != AFSIM_OK) {
+    st = later;
+    *run_err = *later_err;
+  }
+  return st;
+}
+
 /* The figures of a finished or blown-up run (st: the run's status so far); returns the new status,
  * a figure's failure replacing a success (its message in *run_err). */
 static afsim_status draw_figures(run_ctx *c, afsim_status st, afsim_error *run_err) {
@@ -406,11 +416,7 @@ static afsim_status draw_figures(run_ctx *c, afsim_status st, afsim_error *run_e
     if (n_fig < 2) n_fig = c->count < 2 ? c->count : 2;
   }
   afsim_status fst = afsim_galerkin_figures(c->g, c->opts->png_prefix, n_fig, c->t_hist, c->u_hist, t_fig, &ferr);
-  if (st == AFSIM_OK && fst != AFSIM_OK) {
-    st = fst;
-    *run_err = ferr;
-  }
-  return st;
+  return keep_first_failure(st, fst, &ferr, run_err);
 }
 
 /* Closes the result file (if any) with the run's status as text; returns the new status, a
@@ -423,11 +429,7 @@ static afsim_status finish_output(run_ctx *c, afsim_status st, afsim_error *run_
   else snprintf(status, sizeof status, "failed: %.*s", AFSIM_MSG_LEN - 1, run_err->msg);
   afsim_error cerr;
   afsim_status cst = close_output(c, status, &cerr);
-  if (st == AFSIM_OK && cst != AFSIM_OK) {
-    st = cst;
-    *run_err = cerr;
-  }
-  return st;
+  return keep_first_failure(st, cst, &cerr, run_err);
 }
 
 /* Integrates from u, fills the result (final state, regime), then the PDE comparison, the
