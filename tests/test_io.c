@@ -17,6 +17,15 @@
 #include "afsim/run.h"
 #include "testutil.h"
 
+#ifdef __SANITIZE_ADDRESS__
+/* HDF5 allocates and frees a buffer for every chunk it passes through a filter (the
+ * sample datasets' Fletcher-32 checksum); ASan's default quarantine of 256 MB keeps those
+ * resident, which the flat-memory check below would take for growth. A 1 MB quarantine
+ * still catches a use after free of recent blocks. */
+const char *__asan_default_options(void);
+const char *__asan_default_options(void) { return "quarantine_size_mb=1"; }
+#endif
+
 
 #define STATE_LEN 34
 
@@ -438,7 +447,8 @@ int main(void) {
   CHECK(afsim_config_set_value(&cbig, "domain.N", "128", &err) == AFSIM_OK);
 #ifdef __SANITIZE_ADDRESS__
   /* ASan's quarantine keeps the buffers zlib frees at every compressed chunk resident
-   * (up to 256 MB): measure the uncompressed writer there, the default one elsewhere */
+   * (up to 256 MB): measure the uncompressed writer there, the default one elsewhere (the
+   * Fletcher-32 filter's chunk buffers too: __asan_default_options below) */
   CHECK(afsim_config_set_value(&cbig, "output.compress", "0", &err) == AFSIM_OK);
 #endif
   CHECK(afsim_config_finalize(&cbig, &err) == AFSIM_OK);
