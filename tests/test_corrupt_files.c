@@ -31,6 +31,7 @@
 #include "afsim/run.h"
 #include "io/h5util.h"
 #include "testutil.h"
+#include "fuzz/exam_runfile.h"
 
 #define CASE_SECONDS 10 /* per case; a healthy case takes milliseconds */
 
@@ -71,56 +72,9 @@ static afsim_status make_run(const char *path, afsim_error *err) {
   return afsim_simulate(&cfg, &opts, &res, err);
 }
 
-/* Every string attribute of every object read as afsim reads strings (the library's
- * afsim_h5_check_strings); 1 if any was refused. */
-static int read_all_strings(const char *path) {
-  afsim_error e;
-  return afsim_h5_check_strings(path, &e) != AFSIM_OK;
-}
-
-/* Read everything a reader can, then the read-only part of --resume. 0: opened, 1: refused. */
-static int exam(const char *path) {
-  afsim_error err;
-  afsim_runreader *r;
-  int refused = 0;
-  if (afsim_runreader_open(&r, path, &err) == AFSIM_OK) {
-    long nt = afsim_runreader_nt(r);
-    size_t np = afsim_runreader_npoints(r);
-    int nx, ny;
-    afsim_runreader_shape(r, &nx, &ny);
-    double *t = malloc(((size_t)nt + 1) * sizeof(double)), *x = malloc(((size_t)nx + 1) * sizeof(double));
-    double *y = malloc(((size_t)ny + 1) * sizeof(double)), *f = malloc(((size_t)nt * np + 1) * sizeof(double));
-    if (t && x && y && f) {
-      refused |= afsim_runreader_times(r, t, &err) != AFSIM_OK;
-      refused |= afsim_runreader_grid(r, x, y, &err) != AFSIM_OK;
-      refused |= afsim_runreader_fields(r, "A", 0, nt, f, &err) != AFSIM_OK;
-      refused |= afsim_runreader_fields(r, "I", 0, nt, f, &err) != AFSIM_OK;
-      if (np > 0) refused |= afsim_runreader_series(r, "A", np - 1, t, &err) != AFSIM_OK;
-      if (nt > 0) refused |= afsim_runreader_section(r, "I", 0, 0, 1, nt, f, &err) != AFSIM_OK;
-      char buf[256];
-      afsim_runreader_attr_string(r, "status", buf, sizeof buf, &err);
-      afsim_checkpoint ck = {0};
-      if (afsim_runreader_checkpoint(r, &ck, &err) == AFSIM_OK) {
-        ck.u = malloc((ck.len + 1) * sizeof(double));
-        if (ck.u) refused |= afsim_runreader_checkpoint(r, &ck, &err) != AFSIM_OK;
-        free(ck.u);
-      }
-    }
-    free(t);
-    free(x);
-    free(y);
-    free(f);
-    afsim_runreader_close(r);
-  } else {
-    refused = 1;
-  }
-  afsim_runfile *rf = NULL;
-  afsim_config cfg;
-  afsim_checkpoint ck = {0};
-  if (afsim_runfile_reopen(&rf, path, &cfg, &ck, &err) != AFSIM_OK) refused = 1;
-  refused |= read_all_strings(path);
-  return refused;
-}
+/* Read everything a reader can, then the read-only part of --resume, then every string
+ * attribute (tests/fuzz/exam_runfile.h, shared with the fuzz target). 0: opened, 1: refused. */
+static int exam(const char *path) { return exam_run_file(path); }
 
 typedef struct tally {
   int cases, opened, refused, crashed, hung;

@@ -418,6 +418,58 @@ static afsim_status creation_failed(const char *file, afsim_status st, afsim_err
                          strerror(ENOSPC), e.msg);
 }
 
+/* The grid datasets /x (and /y in 2D) of a new run file. */
+static afsim_status create_grid(afsim_runfile *rf, const double *x, const double *y, afsim_error *err) {
+  afsim_status st;
+  hid_t gx = fixed_dataset(rf->file, "x", H5T_IEEE_F64LE, 1, &rf->nx);
+  if (gx < 0) st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create /x");
+  else st = write_all(gx, H5T_NATIVE_DOUBLE, x, rf->part, "/x", err), H5Dclose(gx);
+  if (st == AFSIM_OK && rf->dim == 2) {
+    hid_t gy = fixed_dataset(rf->file, "y", H5T_IEEE_F64LE, 1, &rf->ny);
+    if (gy < 0) st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create /y");
+    else st = write_all(gy, H5T_NATIVE_DOUBLE, y, rf->part, "/y", err), H5Dclose(gy);
+  }
+  return st;
+}
+
+/* The growing sample datasets /t, /A, /I and the velocity of a new run file, chunked by
+ * whole samples. */
+static afsim_status create_sample_datasets(afsim_runfile *rf, const afsim_config *cfg, afsim_error *err) {
+  afsim_status st;
+  hsize_t sample[2] = {rf->dim == 2 ? rf->ny : rf->nx, rf->nx};
+  hsize_t rows = chunk_rows(rf->npoints);
+  /* a short run gets short chunks (at least 8 samples, for runs resumed to a later T):
+   * HDF5 writes whole chunks, and a 2-sample run should not write 1 MB */
+  double expected = cfg->output.every > 0 ? floor(cfg->time.T / cfg->output.every) + 2 : 1;
+  if (expected < 8) expected = 8;
+  if ((double)rows > expected) rows = (hsize_t)expected;
+  /* Compressed fields: one sample per chunk. A chunk of several samples is recompressed
+   * at every append and, its compressed size changing, moved in the file each time
+   * (measured: 128-sample chunks at level 1 took 9x the write time of level 0 and saved
+   * 3 %, one-sample chunks 2.7x and 13 %; docs/io.md). */
+  if (cfg->output.compress > 0) rows = 1;
+  size_t chunk_bytes = (size_t)rows * rf->npoints * sizeof(double);
+  rf->rows = rows;
+  unsigned fields = AFSIM_FIELD_A | AFSIM_FIELD_I;
+  st = afsim_output_fields(cfg->output.fields, rf->dim, &fields, err);
+  int level = cfg->output.compress;
+  if (st == AFSIM_OK) {
+    rf->t = growing_dataset(rf->file, "t", 1, NULL, TIME_CHUNK, TIME_CHUNK * sizeof(double), 0);
+    rf->A = growing_dataset(rf->file, "A", rf->dim + 1, sample, rows, chunk_bytes, level);
+    if (fields & AFSIM_FIELD_I) rf->I = growing_dataset(rf->file, "I", rf->dim + 1, sample, rows, chunk_bytes, level);
+    if (rf->t < 0 || rf->A < 0 || (rf->I < 0 && (fields & AFSIM_FIELD_I)))
+      st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create /t, /A, /I");
+  }
+  for (int c = 0; c < rf->dim && st == AFSIM_OK; c++) {
+    unsigned bit = c == 0 ? AFSIM_FIELD_VX : AFSIM_FIELD_VY;
+    if (!(fields & bit)) continue;
+    const char *name = afsim_run_velocity_name(rf->dim, c);
+    rf->vel[c] = growing_dataset(rf->file, name, rf->dim + 1, sample, rows, chunk_bytes, level);
+    if (rf->vel[c] < 0) st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create /%s", name);
+  }
+  return st;
+}
+
 afsim_status afsim_runfile_create(afsim_runfile **rfp, const char *path, const afsim_config *cfg,
                                   const char *config_text, const double *x, const double *y, size_t state_len,
                                   afsim_error *err) {
@@ -452,50 +504,8 @@ afsim_status afsim_runfile_create(afsim_runfile **rfp, const char *path, const a
     return st;
   }
 
-  /* Grid. */
-  hid_t gx = fixed_dataset(rf->file, "x", H5T_IEEE_F64LE, 1, &rf->nx);
-  if (gx < 0) st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create /x");
-  else st = write_all(gx, H5T_NATIVE_DOUBLE, x, rf->part, "/x", err), H5Dclose(gx);
-  if (st == AFSIM_OK && rf->dim == 2) {
-    hid_t gy = fixed_dataset(rf->file, "y", H5T_IEEE_F64LE, 1, &rf->ny);
-    if (gy < 0) st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create /y");
-    else st = write_all(gy, H5T_NATIVE_DOUBLE, y, rf->part, "/y", err), H5Dclose(gy);
-  }
-
-  /* Samples. */
-  if (st == AFSIM_OK) {
-    hsize_t sample[2] = {rf->dim == 2 ? rf->ny : rf->nx, rf->nx};
-    hsize_t rows = chunk_rows(rf->npoints);
-    /* a short run gets short chunks (at least 8 samples, for runs resumed to a later T):
-     * HDF5 writes whole chunks, and a 2-sample run should not write 1 MB */
-    double expected = cfg->output.every > 0 ? floor(cfg->time.T / cfg->output.every) + 2 : 1;
-    if (expected < 8) expected = 8;
-    if ((double)rows > expected) rows = (hsize_t)expected;
-    /* Compressed fields: one sample per chunk. A chunk of several samples is recompressed
-     * at every append and, its compressed size changing, moved in the file each time
-     * (measured: 128-sample chunks at level 1 took 9x the write time of level 0 and saved
-     * 3 %, one-sample chunks 2.7x and 13 %; docs/io.md). */
-    if (cfg->output.compress > 0) rows = 1;
-    size_t chunk_bytes = (size_t)rows * rf->npoints * sizeof(double);
-    rf->rows = rows;
-    unsigned fields = AFSIM_FIELD_A | AFSIM_FIELD_I;
-    st = afsim_output_fields(cfg->output.fields, rf->dim, &fields, err);
-    int level = cfg->output.compress;
-    if (st == AFSIM_OK) {
-      rf->t = growing_dataset(rf->file, "t", 1, NULL, TIME_CHUNK, TIME_CHUNK * sizeof(double), 0);
-      rf->A = growing_dataset(rf->file, "A", rf->dim + 1, sample, rows, chunk_bytes, level);
-      if (fields & AFSIM_FIELD_I) rf->I = growing_dataset(rf->file, "I", rf->dim + 1, sample, rows, chunk_bytes, level);
-      if (rf->t < 0 || rf->A < 0 || (rf->I < 0 && (fields & AFSIM_FIELD_I)))
-        st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create /t, /A, /I");
-    }
-    for (int c = 0; c < rf->dim && st == AFSIM_OK; c++) {
-      unsigned bit = c == 0 ? AFSIM_FIELD_VX : AFSIM_FIELD_VY;
-      if (!(fields & bit)) continue;
-      const char *name = afsim_run_velocity_name(rf->dim, c);
-      rf->vel[c] = growing_dataset(rf->file, name, rf->dim + 1, sample, rows, chunk_bytes, level);
-      if (rf->vel[c] < 0) st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create /%s", name);
-    }
-  }
+  st = create_grid(rf, x, y, err);
+  if (st == AFSIM_OK) st = create_sample_datasets(rf, cfg, err);
   if (st == AFSIM_OK) st = make_sample_space(rf, err);
   if (st == AFSIM_OK) st = create_checkpoint(rf, cfg->time.scheme, err);
   if (st == AFSIM_OK) st = annotate_datasets(rf, err);
@@ -1197,6 +1207,18 @@ static long long first_extent(hid_t d) {
   return r >= 1 ? (long long)dims[0] : -1;
 }
 
+/* The samples present in every sample dataset (t, A, and I and the velocity where they
+ * exist, hid < 0 otherwise): a file left by a killed writer may have one extended further
+ * than the others. */
+static long long common_extent(hid_t t, hid_t A, hid_t I, const hid_t vel[2]) {
+  long long n = first_extent(t), na = first_extent(A), ni = I >= 0 ? first_extent(I) : n;
+  if (na < n) n = na;
+  if (ni < n) n = ni;
+  for (int c = 0; c < 2; c++)
+    if (vel[c] >= 0 && first_extent(vel[c]) < n) n = first_extent(vel[c]);
+  return n;
+}
+
 /* Dimensions of dataset d (rank, or -1), at most H5S_MAX_RANK. */
 static int dataset_dims(hid_t d, hsize_t *dims) {
   hid_t s = H5Dget_space(d);
@@ -1571,11 +1593,7 @@ afsim_status afsim_runreader_open(afsim_runreader **rp, const char *path, afsim_
   if (st == AFSIM_OK) {
     /* A file left by a killed writer may have one dataset extended further than the
      * others; only samples present in all of them count. */
-    long long nt = first_extent(r->t), na = first_extent(r->A), ni = r->I >= 0 ? first_extent(r->I) : nt;
-    if (na < nt) nt = na;
-    if (ni < nt) nt = ni;
-    for (int c = 0; c < 2; c++)
-      if (r->vel[c] >= 0 && first_extent(r->vel[c]) < nt) nt = first_extent(r->vel[c]);
+    long long nt = common_extent(r->t, r->A, r->I, r->vel);
     if (nt < 0) st = h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot read the extents of /t, /A, /I");
     r->nt = (long)nt;
     r->npoints = (size_t)(r->nx * r->ny);
@@ -1812,11 +1830,7 @@ static afsim_status open_for_append(afsim_runfile *rf, afsim_config *cfg, afsim_
   H5Eclear2(H5E_DEFAULT);
   if (st == AFSIM_OK) {
     /* Samples after the checkpoint are dropped when writing starts (start_writing). */
-    long long have = first_extent(rf->t), ha = first_extent(rf->A), hi = rf->I >= 0 ? first_extent(rf->I) : have;
-    if (ha < have) have = ha;
-    if (hi < have) have = hi;
-    for (int c = 0; c < 2; c++)
-      if (rf->vel[c] >= 0 && first_extent(rf->vel[c]) < have) have = first_extent(rf->vel[c]);
+    long long have = common_extent(rf->t, rf->A, rf->I, rf->vel);
     if (have < ck->sample_count)
       st = afsim_error_set(err, AFSIM_ERR_INPUT, "%s: checkpoint after sample %ld, but the file holds %lld samples",
                            rf->part, ck->sample_count, have);
