@@ -28,19 +28,25 @@ FS=$TMP/fs
 RUN=(run "$SRC/examples/fig1b_pulsatory.ini" --set model.Pe=10 --set domain.N=64 --set domain.refine=off --set time.scheme=etdrk4
      --set output.every=0.05 --quiet)
 
-# consistent FILE [MIN_SAMPLES]: one length for /t, /A, /I; /t = k * 0.05; no row of zeros
+# consistent FILE [MIN_SAMPLES [UNEVEN]]: one length for /t, /A, /I; /t = k * 0.05; no row of
+# zeros. UNEVEN (a run that failed on a full disk and may not have been able to cut every
+# dataset back, as its message says): the datasets may differ in length; the samples that count
+# are those present in all of them (what afsim's readers read), and those must be good.
 consistent() {
-  local f=$1 min=${2:-0}
-  local nt na ni
+  local f=$1 min=${2:-0} uneven=${3:-}
+  local nt na ni n
   nt=$(h5ls "$f/t" 2>/dev/null | sed -n 's/.*{\([0-9]*\)\/.*/\1/p')
   na=$(h5ls "$f/A" 2>/dev/null | sed -n 's/.*{\([0-9]*\)\/.*/\1/p')
   ni=$(h5ls "$f/I" 2>/dev/null | sed -n 's/.*{\([0-9]*\)\/.*/\1/p')
-  [ -n "$nt" ] && [ "$nt" = "$na" ] && [ "$nt" = "$ni" ] && [ "$nt" -ge "$min" ] || return 1
-  [ "$nt" -eq 0 ] && return 0
-  h5dump -A 0 -d /t -y -w 0 -m %.17g "$f" | sed -n '/DATA {/,/}/p' | tr ',' '\n' | grep -E '^ *-?[0-9]' |
+  [ -n "$nt" ] && [ -n "$na" ] && [ -n "$ni" ] || return 1
+  if [ -z "$uneven" ]; then [ "$nt" = "$na" ] && [ "$nt" = "$ni" ] || return 1; fi
+  n=$nt; [ "$na" -lt "$n" ] && n=$na; [ "$ni" -lt "$n" ] && n=$ni
+  [ "$n" -ge "$min" ] || return 1
+  [ "$n" -eq 0 ] && return 0
+  h5dump -A 0 -d /t -y -w 0 -m %.17g "$f" | sed -n '/DATA {/,/}/p' | tr ',' '\n' | grep -E '^ *-?[0-9]' | head -n "$n" |
     awk 'BEGIN{bad=0} {if ($1 < (NR-1)*0.05 - 1e-9 || $1 > (NR-1)*0.05 + 1e-9) bad=1} END{exit bad}' || return 1
   # A is near 1 everywhere (Pe = 10 decays to the homogeneous state): a zero means a missing row
-  h5dump -A 0 -d /A -y -w 0 "$f" | sed -n '/DATA {/,/}/p' | tr ',' '\n' | grep -E '^ *-?[0-9]' |
+  h5dump -A 0 -d /A -y -w 0 "$f" | sed -n '/DATA {/,/}/p' | tr ',' '\n' | grep -E '^ *-?[0-9]' | head -n $((n * 64)) |
     awk 'BEGIN{bad=0} {if ($1 < 0.5) bad=1} END{exit bad}'
 }
 nsamples() { h5ls "$1/t" 2>/dev/null | sed -n 's/.*{\([0-9]*\)\/.*/\1/p'; }
@@ -75,7 +81,8 @@ for left in 0 8 24 64 128 256 384 512 768 1024 1200; do
     if [ -e "$FS/run.h5.part" ]; then
       s=$(attr "$FS/run.h5.part" status)
       check '[[ "$s" == "failed: disk full"* ]] || [ -z "$s" ]' "new run, $left kB left: status '$s'"
-      if [ -n "$s" ]; then check 'consistent "$FS/run.h5.part" 1' "new run, $left kB left: .part inconsistent"; fi
+      uneven=; grep -q "could not cut the file back" "$TMP/err" && uneven=uneven
+      if [ -n "$s" ]; then check 'consistent "$FS/run.h5.part" 1 $uneven' "new run, $left kB left: .part inconsistent"; fi
     fi
     check 'grep -q "disk full" "$TMP/err"' "new run, $left kB left: message $(tail -c 200 "$TMP/err")"
   fi
