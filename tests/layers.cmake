@@ -9,3 +9,7 @@ if(NOT AFSIM_SANITIZE)
   set_tests_properties(bitcompare_fast PROPERTIES LABELS cli TIMEOUT 900
     ENVIRONMENT "OMP_NUM_THREADS=1;AFSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
+
+# No function over 80 lines outside tests/ (#12): tests/funclen.py lists any that is.
+add_test(NAME funclen COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/funclen.py ${PROJECT_SOURCE_DIR} 80)
+set_tests_properties(funclen PROPERTIES LABELS cli TIMEOUT 60)
