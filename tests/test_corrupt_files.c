@@ -72,16 +72,13 @@ static afsim_status make_run(const char *path, afsim_error *err) {
   return afsim_simulate(&cfg, &opts, &res, err);
 }
 
-/* Read everything a reader can, then the read-only part of --resume, then every string
- * attribute (tests/fuzz/exam_runfile.h, shared with the fuzz target). 0: opened, 1: refused. */
-static int exam(const char *path) { return exam_run_file(path); }
-
 typedef struct tally {
   int cases, opened, refused, crashed, hung;
   double worst_s;
 } tally;
 
-/* exam(path) in a child process with a time limit. */
+/* exam_run_file(path) (tests/fuzz/exam_runfile.h, shared with the fuzz target) in a child
+ * process with a time limit. */
 static void run_case(const char *path, tally *t) {
   struct timespec a, b;
   clock_gettime(CLOCK_MONOTONIC, &a);
@@ -89,7 +86,7 @@ static void run_case(const char *path, tally *t) {
   pid_t pid = fork();
   if (pid == 0) {
     alarm(CASE_SECONDS);
-    _exit(exam(path));
+    _exit(exam_run_file(path));
   }
   int ws = 0;
   waitpid(pid, &ws, 0);
@@ -168,7 +165,7 @@ int main(int argc, char **argv) {
   const char *source_dir = argc > 1 ? argv[1] : ".";
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   /* debugging aid: examine one kept file in this process (AFSIM_CORRUPT_EXAM=FILE) */
-  if (getenv("AFSIM_CORRUPT_EXAM")) return exam(getenv("AFSIM_CORRUPT_EXAM"));
+  if (getenv("AFSIM_CORRUPT_EXAM")) return exam_run_file(getenv("AFSIM_CORRUPT_EXAM"));
   char dir[512], good[600], bad[600];
   snprintf(dir, sizeof dir, "%s/test_corrupt-%ld", test_tmpdir(), (long)getpid());
   mkdir(dir, 0777);
@@ -181,7 +178,7 @@ int main(int argc, char **argv) {
   char *orig = slurp(good, &n);
   CHECK(orig && n > 4096);
   if (!orig) return TEST_SUMMARY();
-  CHECK(exam(good) == 0); /* the intact file reads and resumes */
+  CHECK(exam_run_file(good) == 0); /* the intact file reads and resumes */
 
   /* 1. truncations at every 512 bytes */
   tally tr = {0};
