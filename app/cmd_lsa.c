@@ -165,10 +165,8 @@ static void json_record(json_writer *j, const afsim_lsa_problem *pb, const afsim
 static void text_record(const afsim_lsa_problem *pb, const char *title) {
   afsim_lsa_point pt;
   afsim_lsa_classify(pb, &pt);
-  afsim_lsa_analytic an;
-  afsim_lsa_analytic_eval(&pb->model, afsim_lsa_kappa(pb), &an);
-  afsim_lsa_class oc;
-  double onset = afsim_lsa_pe_onset(pb, &oc, NULL, NULL);
+  afsim_lsa_summary sum;
+  afsim_lsa_summarize(pb, &sum);
   if (title) printf("[%s]\n", title);
   printf("class: %s (rule %s; leading: %s, any-oscillatory: %s)\n", afsim_lsa_class_name(pt.cls),
          afsim_lsa_rule_name(pb->rule), afsim_lsa_class_name(pt.cls_leading), afsim_lsa_class_name(pt.cls_any));
@@ -181,7 +179,8 @@ static void text_record(const afsim_lsa_problem *pb, const char *title) {
          pt.mixed ? "; a real mode grows while the leading one is complex" : "");
   printf("trace: max at k^2 = %.6g, max Tr = %.6g; Pe thresholds (continuous k): trace %.10g, det %.10g, "
          "Eq. (13) %.6g; over these modes: %.10g (%s)\n",
-         an.k2max, an.trace_max, an.pe_trace, an.pe_det, an.pe_eq13, onset, afsim_lsa_class_name(oc));
+         sum.k2max_trace, sum.trace_max, sum.pe_c_trace, sum.pe_c_det, sum.pe_eq13, sum.pe_onset_modes,
+         afsim_lsa_class_name(sum.pe_onset_class));
 }
 
 /* The rule, the output names and paths (lsa and boundary: .csv or .h5, a figure). */
