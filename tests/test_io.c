@@ -61,7 +61,7 @@ static afsim_status append_samples(afsim_runfile *rf, int from, int to, size_t n
 static afsim_status checkpoint(afsim_runfile *rf, int k, long count, afsim_error *err) {
   double u[STATE_LEN];
   state(k, u);
-  afsim_checkpoint ck = {STATE_LEN, u, sample_time(k), 10LL * k, count, 0.01 * k};
+  afsim_checkpoint ck = {STATE_LEN, u, sample_time(k), 10LL * k, count, 0.01 * k, 0};
   return afsim_runfile_checkpoint(rf, &ck, err);
 }
 
@@ -107,6 +107,87 @@ static void grid(const afsim_config *cfg, double *x) {
   for (int j = 0; j < cfg->domain.N; j++) x[j] = j * cfg->domain.L / cfg->domain.N;
 }
 
+/* A refining run's checkpoint (domain.refine = auto, the default of cfg): a state on a
+ * grid coarser than the finest stores only its `used` values; the rest read back as zeros,
+ * also after a shorter state overwrote a longer one in the same slot; the file holds only
+ * the chunks written; /checkpoint/used is covered by the checksum that --resume checks. */
+#define BIG_LEN 400000 /* 3.2 MB a slot: four chunks of 1 MiB */
+static void check_partial_checkpoints(const char *dir, const afsim_config *cfg, const char *ini, const double *x) {
+  char path[600];
+  afsim_error err;
+  snprintf(path, sizeof path, "%s/partial.h5", dir);
+  double *u = malloc(BIG_LEN * sizeof *u), *back = malloc(BIG_LEN * sizeof *back);
+  CHECK(u && back);
+  if (!u || !back) return;
+  afsim_runfile *rf;
+  CHECK(afsim_runfile_create(&rf, path, cfg, ini, x, NULL, BIG_LEN, &err) == AFSIM_OK);
+  /* slot 0: 1000 of 400000 values (the tail of u is not zero: it must not be stored) */
+  for (size_t i = 0; i < BIG_LEN; i++) u[i] = i < 1000 ? 1.0 + (double)i : 7.0;
+  CHECK(append_samples(rf, 0, 1, 16, &err) == AFSIM_OK);
+  afsim_checkpoint ck = {.len = BIG_LEN, .u = u, .t = sample_time(0), .sample_count = 1, .h = 0.5, .used = 1000};
+  CHECK_MSG(afsim_runfile_checkpoint(rf, &ck, &err) == AFSIM_OK, "%s", err.msg);
+  char part[700];
+  struct stat sb;
+  snprintf(part, sizeof part, "%s.part", path);
+  /* flushed: one chunk of 1 MiB is allocated, not the 6.4 MB of both slots */
+  CHECK(stat(part, &sb) == 0);
+  CHECK_MSG(sb.st_size < 2 * 1024 * 1024, "file of %lld bytes after a checkpoint of 1000 values", (long long)sb.st_size);
+  /* slot 1: the whole state; then slot 0 again, shorter than slot 1 but longer than before */
+  for (size_t i = 0; i < BIG_LEN; i++) u[i] = 2000.0 + (double)i;
+  CHECK(append_samples(rf, 1, 2, 16, &err) == AFSIM_OK);
+  ck = (afsim_checkpoint){.len = BIG_LEN, .u = u, .t = sample_time(1), .sample_count = 2, .h = 0.5, .used = 0};
+  CHECK(afsim_runfile_checkpoint(rf, &ck, &err) == AFSIM_OK);
+  for (size_t i = 0; i < BIG_LEN; i++) u[i] = i < 300000 ? 3000.0 + (double)i : 9.0;
+  CHECK(append_samples(rf, 2, 3, 16, &err) == AFSIM_OK);
+  ck = (afsim_checkpoint){.len = BIG_LEN, .u = u, .t = sample_time(2), .sample_count = 3, .h = 0.5, .used = 300000};
+  CHECK(afsim_runfile_checkpoint(rf, &ck, &err) == AFSIM_OK);
+  /* slot 1 again, short after the whole state: zeros over the rest */
+  for (size_t i = 0; i < BIG_LEN; i++) u[i] = i < 500 ? 4000.0 + (double)i : 11.0;
+  CHECK(append_samples(rf, 3, 4, 16, &err) == AFSIM_OK);
+  ck = (afsim_checkpoint){.len = BIG_LEN, .u = u, .t = sample_time(3), .sample_count = 4, .h = 0.5, .used = 500};
+  CHECK(afsim_runfile_checkpoint(rf, &ck, &err) == AFSIM_OK);
+  char final[AFSIM_PATH_LEN];
+  CHECK(afsim_runfile_close(rf, "interrupted", final, sizeof final, &err) == AFSIM_OK);
+
+  /* the raw rows: slot 1's 500 values then zeros; slot 0's 300000 values then zeros */
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT), d = H5Dopen2(f, "checkpoint/u", H5P_DEFAULT);
+  double *rows = malloc(2 * (size_t)BIG_LEN * sizeof *rows);
+  CHECK(rows && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows) >= 0);
+  int ok = rows != NULL;
+  for (size_t i = 0; ok && i < BIG_LEN; i++) {
+    ok &= rows[i] == (i < 300000 ? 3000.0 + (double)i : 0.0);
+    ok &= rows[BIG_LEN + i] == (i < 500 ? 4000.0 + (double)i : 0.0);
+  }
+  CHECK_MSG(ok, "checkpoint rows are not the states followed by zeros");
+  free(rows);
+  H5Dclose(d);
+  H5Fclose(f);
+
+  /* --resume reads the active slot: 500 values, zeros after */
+  afsim_config cfg2;
+  afsim_checkpoint got = {.len = BIG_LEN, .u = back};
+  afsim_runfile *rf2 = NULL;
+  CHECK_MSG(afsim_runfile_reopen(&rf2, path, &cfg2, &got, &err) == AFSIM_OK, "%s", err.msg);
+  ok = got.used == 500 && got.sample_count == 4;
+  for (size_t i = 0; ok && i < BIG_LEN; i++) ok &= back[i] == (i < 500 ? 4000.0 + (double)i : 0.0);
+  CHECK(ok);
+  if (rf2) afsim_runfile_discard(rf2);
+
+  /* /checkpoint/used is part of the checksum: a changed count is refused */
+  f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+  d = H5Dopen2(f, "checkpoint/used", H5P_DEFAULT);
+  int64_t used[2] = {300000, 400};
+  CHECK(H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, used) >= 0);
+  H5Dclose(d);
+  H5Fclose(f);
+  rf2 = NULL;
+  CHECK(afsim_runfile_reopen(&rf2, path, &cfg2, &got, &err) == AFSIM_ERR_INPUT && strstr(err.msg, "checksum"));
+  if (rf2) afsim_runfile_discard(rf2);
+  free(u);
+  free(back);
+  unlink(path);
+}
+
 int main(void) {
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   char dir[400], path[600], part[700], other[700] = "/nonexistent/kymo.gif";
@@ -137,7 +218,7 @@ int main(void) {
   CHECK(afsim_runfile_samples(rf) == 5);
   {
     double u[3] = {0};
-    afsim_checkpoint bad = {3, u, 0, 0, 5, 0};
+    afsim_checkpoint bad = {3, u, 0, 0, 5, 0, 0};
     CHECK(afsim_runfile_checkpoint(rf, &bad, &err) == AFSIM_ERR_INPUT);
   }
   CHECK(afsim_runfile_set_attr_double(rf, "steps", 12, &err) == AFSIM_OK);
@@ -479,6 +560,7 @@ int main(void) {
   CHECK_MSG(st == AFSIM_OK, "%s", err.msg);
   CHECK(exists(png));
 
+  check_partial_checkpoints(dir, &cfg, ini, x);
   free(ini);
   if (test_failed_count == 0) {
     const char *names[] = {"run.h5",   "killed.h5", "two.h5",     "result.h5",    "plain.h5", "text.h5",

@@ -45,6 +45,9 @@ typedef struct afsim_checkpoint {
   long long step_index;   /* fixed-step schemes: steps taken since t = 0 */
   long sample_count;      /* samples in the file up to and including the one at t */
   double h;               /* adaptive schemes: the step to try next */
+  size_t used;            /* values of u that hold the state (0: all len); the rest are zeros: a
+                             refining run's state on a grid coarser than its finest. Only these
+                             are written; a reopened checkpoint sets it and zeroes the rest */
 } afsim_checkpoint;
 
 typedef struct afsim_runfile afsim_runfile;

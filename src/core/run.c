@@ -122,14 +122,10 @@ static afsim_status write_checkpoint(run_ctx *c, double t, long sample_index, co
                                      const afsim_stats *st, afsim_error *err) {
   size_t len = 4 * (size_t)(nx / 2 + 1) * (size_t)ny;
   if (c->refine) afsim_runfile_set_checkpoint_grid(c->rf, nx, ny);
-  if (len < c->len_max) { /* a coarser grid than the finest: its values, then zeros */
-    memcpy(c->ckbuf, u, len * sizeof(double));
-    memset(c->ckbuf + len, 0, (c->len_max - len) * sizeof(double));
-    u = c->ckbuf;
-  }
+  /* on a grid coarser than the finest: its values, then zeros (written only as needed) */
   afsim_checkpoint ck = {.len = c->len_max, .u = (double *)u, .t = t,
                          .step_index = llround(t / c->cfg->time.dt), .sample_count = sample_index + 1,
-                         .h = st->h_next};
+                         .h = st->h_next, .used = len < c->len_max ? len : 0};
   c->last_ckpt_wall = afsim_wall_time();
   return afsim_runfile_checkpoint(c->rf, &ck, err);
 }

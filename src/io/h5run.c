@@ -59,6 +59,8 @@ struct afsim_runfile {
   hid_t vel[2];                    /* velocity datasets (output.fields), or -1 */
   hid_t ck_u, ck_t, ck_step, ck_count, ck_h, ck_active, ck_sum;
   hid_t ck_grid;                   /* solver grid (nx, ny) per slot (refining runs); -1 in older files */
+  hid_t ck_used;                   /* values of u each slot holds (refining runs); -1: the whole row */
+  size_t slot_used[2];             /* ... as written (what a shorter state must zero beyond itself) */
   int grid[2];                     /* solver grid of the next checkpoint / the one reopened */
   size_t res_n;                    /* resolution record to write at close (afsim_runfile_set_resolution) */
   double *res_t;
@@ -161,7 +163,7 @@ static void free_attrs(afsim_runfile *rf) {
 static int close_objects(afsim_runfile *rf) {
   int ok = 1;
   hid_t *dsets[] = {&rf->t, &rf->A, &rf->I, &rf->vel[0], &rf->vel[1], &rf->ck_u, &rf->ck_t, &rf->ck_step, &rf->ck_count, &rf->ck_h,
-                    &rf->ck_active, &rf->ck_grid, &rf->ck_sum};
+                    &rf->ck_active, &rf->ck_grid, &rf->ck_sum, &rf->ck_used};
   for (size_t i = 0; i < sizeof dsets / sizeof *dsets; i++) {
     if (*dsets[i] >= 0 && H5Dclose(*dsets[i]) < 0) ok = 0;
     *dsets[i] = -1;
@@ -179,7 +181,7 @@ static afsim_runfile *new_runfile(void) {
   rf->vel[0] = rf->vel[1] = -1;
   rf->xdmf_listed = -1;
   rf->ck_u = rf->ck_t = rf->ck_step = rf->ck_count = rf->ck_h = rf->ck_active = -1;
-  rf->ck_grid = rf->ck_sum = -1;
+  rf->ck_grid = rf->ck_sum = rf->ck_used = -1;
   rf->sample_space = -1;
   rf->active_slot = -1;
   rf->lock_fd = -1;
@@ -263,15 +265,33 @@ static afsim_status write_all(hid_t d, hid_t type, const void *buf, const char *
   return AFSIM_OK;
 }
 
+/* The checkpoint state of a refining run: [2][state_len] (the finest grid's state), in
+ * chunks allocated when first written, so that a state on a coarser grid costs its own
+ * size on disk and at each checkpoint rather than the finest grid's (59 MB a slot for
+ * 480^2 refinable to 1920^2); /checkpoint/used says how many values each slot holds. */
+#define CK_CHUNK_DOUBLES ((hsize_t)131072) /* 1 MiB */
+
+static hid_t state_dataset(hid_t g, hsize_t len) {
+  hsize_t dims[2] = {2, len}, chunk[2] = {1, len < CK_CHUNK_DOUBLES ? len : CK_CHUNK_DOUBLES};
+  hid_t space = H5Screate_simple(2, dims, NULL);
+  hid_t dcpl = h5u_ocpl(H5P_DATASET_CREATE);
+  if (dcpl >= 0) H5Pset_chunk(dcpl, 2, chunk), H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_INCR);
+  hid_t d = space >= 0 && dcpl >= 0 ? H5Dcreate2(g, "u", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT) : -1;
+  if (dcpl >= 0) H5Pclose(dcpl);
+  if (space >= 0) H5Sclose(space);
+  return d;
+}
+
 /* Create the checkpoint group: two slots of (u, t, step_index, sample_count, h) and
- * the index of the active slot (-1: no checkpoint yet). */
-static afsim_status create_checkpoint(afsim_runfile *rf, const char *scheme, afsim_error *err) {
+ * the index of the active slot (-1: no checkpoint yet); refining, the values used. */
+static afsim_status create_checkpoint(afsim_runfile *rf, const char *scheme, int refining, afsim_error *err) {
   hid_t gcpl = h5u_ocpl(H5P_GROUP_CREATE);
   hid_t g = H5Gcreate2(rf->file, "checkpoint", H5P_DEFAULT, gcpl, H5P_DEFAULT);
   if (gcpl >= 0) H5Pclose(gcpl);
   if (g < 0) return h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create group /checkpoint");
   hsize_t ud[2] = {2, rf->state_len}, two = 2, one = 1;
-  rf->ck_u = fixed_dataset(g, "u", H5T_IEEE_F64LE, 2, ud);
+  rf->ck_u = refining ? state_dataset(g, rf->state_len) : fixed_dataset(g, "u", H5T_IEEE_F64LE, 2, ud);
+  if (refining) rf->ck_used = fixed_dataset(g, "used", H5T_STD_I64LE, 1, &two);
   rf->ck_t = fixed_dataset(g, "t", H5T_IEEE_F64LE, 1, &two);
   rf->ck_step = fixed_dataset(g, "step_index", H5T_STD_I64LE, 1, &two);
   rf->ck_count = fixed_dataset(g, "sample_count", H5T_STD_I64LE, 1, &two);
@@ -282,8 +302,11 @@ static afsim_status create_checkpoint(afsim_runfile *rf, const char *scheme, afs
   rf->ck_sum = fixed_dataset(g, "checksum", H5T_STD_U64LE, 1, &two); /* of each slot, see check_checkpoint */
   afsim_status st = AFSIM_OK;
   if (rf->ck_u < 0 || rf->ck_t < 0 || rf->ck_step < 0 || rf->ck_count < 0 || rf->ck_h < 0 || rf->ck_active < 0 ||
-      rf->ck_grid < 0 || rf->ck_sum < 0)
+      rf->ck_grid < 0 || rf->ck_sum < 0 || (refining && rf->ck_used < 0))
     st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot create the /checkpoint datasets");
+  int64_t zero2[2] = {0, 0};
+  if (st == AFSIM_OK && refining)
+    st = write_all(rf->ck_used, H5T_NATIVE_INT64, zero2, rf->part, "/checkpoint/used", err);
   int64_t none[2] = {-1, -1};
   double nan2[2] = {NAN, NAN};
   if (st == AFSIM_OK) st = write_all(rf->ck_active, H5T_NATIVE_INT64, none, rf->part, "/checkpoint/active", err);
@@ -355,6 +378,7 @@ static const struct dataset_doc {
     {"checkpoint/h", "1", "adaptive schemes: the step to try next, per slot"},
     {"checkpoint/active", "1", "the valid checkpoint slot (-1: none yet)"},
     {"checkpoint/grid", "1", "solver grid (Nx, Ny; Ny = 1 in 1D) of each checkpoint slot's state"},
+    {"checkpoint/used", "1", "refining runs: values of u each slot holds (its grid's state; zeros follow)"},
     {"checkpoint/checksum", "1", "FNV-1a checksum of each slot (every two-slot checkpoint dataset), checked on --resume"},
 };
 
@@ -507,7 +531,7 @@ afsim_status afsim_runfile_create(afsim_runfile **rfp, const char *path, const a
   st = create_grid(rf, x, y, err);
   if (st == AFSIM_OK) st = create_sample_datasets(rf, cfg, err);
   if (st == AFSIM_OK) st = make_sample_space(rf, err);
-  if (st == AFSIM_OK) st = create_checkpoint(rf, cfg->time.scheme, err);
+  if (st == AFSIM_OK) st = create_checkpoint(rf, cfg->time.scheme, strcmp(cfg->domain.refine, "auto") == 0, err);
   if (st == AFSIM_OK) st = annotate_datasets(rf, err);
 
   /* Attributes, all before SWMR writing starts. Without config_text, the resolved
@@ -681,6 +705,27 @@ static herr_t write_slot(hid_t d, int slot, size_t len, hid_t mem_type, const vo
   return rc;
 }
 
+/* The first `used` values of slot's state, and zeros over what the slot held beyond them
+ * (a coarser state after a finer one: rare, so the zeros are allocated; a file without
+ * /checkpoint/used, from an older afsim, gets them at every checkpoint). */
+static herr_t write_state(afsim_runfile *rf, int slot, size_t used, const double *u) {
+  herr_t rc = write_slot(rf->ck_u, slot, used, H5T_NATIVE_DOUBLE, u);
+  size_t had = rf->ck_used >= 0 ? rf->slot_used[slot] : rf->state_len;
+  if (rc >= 0 && had > used) {
+    double *zeros = calloc(had - used, sizeof(double));
+    hid_t fs = zeros ? H5Dget_space(rf->ck_u) : -1;
+    hsize_t start[2] = {(hsize_t)slot, used}, count[2] = {1, had - used}, n = had - used;
+    hid_t ms = fs >= 0 ? H5Screate_simple(1, &n, NULL) : -1;
+    rc = ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) : -1;
+    if (rc >= 0) rc = H5Dwrite(rf->ck_u, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, zeros);
+    if (ms >= 0) H5Sclose(ms);
+    if (fs >= 0) H5Sclose(fs);
+    free(zeros);
+  }
+  if (rc >= 0) rf->slot_used[slot] = used;
+  return rc;
+}
+
 afsim_status afsim_runfile_checkpoint(afsim_runfile *rf, const afsim_checkpoint *ck, afsim_error *err) {
   h5u_quiet();
   if (ck->len != rf->state_len || (ck->len && !ck->u))
@@ -697,7 +742,10 @@ afsim_status afsim_runfile_checkpoint(afsim_runfile *rf, const afsim_checkpoint 
    * slot becomes the active one. */
   int slot = rf->active_slot == 0 ? 1 : 0;
   int64_t step = ck->step_index, count = ck->sample_count, active = slot;
-  if (write_slot(rf->ck_u, slot, rf->state_len, H5T_NATIVE_DOUBLE, ck->u) < 0 ||
+  size_t used = ck->used > 0 && ck->used < rf->state_len ? ck->used : rf->state_len;
+  int64_t used64 = (int64_t)used;
+  if (write_state(rf, slot, used, ck->u) < 0 ||
+      (rf->ck_used >= 0 && write_slot(rf->ck_used, slot, 1, H5T_NATIVE_INT64, &used64) < 0) ||
       write_slot(rf->ck_t, slot, 1, H5T_NATIVE_DOUBLE, &ck->t) < 0 ||
       write_slot(rf->ck_step, slot, 1, H5T_NATIVE_INT64, &step) < 0 ||
       write_slot(rf->ck_count, slot, 1, H5T_NATIVE_INT64, &count) < 0 ||
@@ -734,6 +782,8 @@ afsim_status afsim_runfile_reserve(afsim_runfile *rf, long more, afsim_error *er
   double rows = (double)(rf->rows ? rf->rows : 1);
   double bytes = 2 * new_chunks(rf->samples, more, rows) * rows * (double)rf->npoints * sizeof(double) +
                  new_chunks(rf->samples, more, TIME_CHUNK) * TIME_CHUNK * sizeof(double) + RESERVE_MARGIN;
+  /* a refining run's checkpoint allocates its chunks as the grid grows */
+  if (rf->ck_used >= 0) bytes += 2.0 * (double)rf->state_len * sizeof(double);
   if (bytes > 9e18) bytes = 9e18;
   int e = posix_fallocate_keep(rf->lock_fd, sb.st_size, (off_t)bytes);
   if (e == 0) {
@@ -1335,6 +1385,7 @@ static uint64_t fnv1a(uint64_t h, const void *p, size_t n) {
 
 typedef struct ck_hash {
   int slot;
+  hsize_t u_len; /* values of /checkpoint/u the slot holds (/checkpoint/used; 0: the whole row) */
   uint64_t h;
   int failed;
   char what[96];
@@ -1354,6 +1405,7 @@ static herr_t hash_member(hid_t g, const char *name, const H5L_info_t *info, voi
   }
   hsize_t n = 1, start[H5S_MAX_RANK] = {(hsize_t)c->slot}, cnt[H5S_MAX_RANK] = {1};
   for (int k = 1; k < rank; k++) n *= dims[k], cnt[k] = dims[k];
+  if (strcmp(name, "u") == 0 && rank == 2 && c->u_len > 0 && c->u_len < dims[1]) n = cnt[1] = c->u_len;
   hid_t ftype = H5Dget_type(d);
   hid_t mtype = ftype >= 0 ? H5Tget_native_type(ftype, H5T_DIR_ASCEND) : -1;
   size_t esize = mtype >= 0 ? H5Tget_size(mtype) : 0;
@@ -1383,8 +1435,19 @@ static afsim_status checkpoint_checksum(hid_t f, int slot, uint64_t *sum, const 
   hid_t g = H5Gopen2(f, "checkpoint", H5P_DEFAULT);
   if (g < 0) return h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot open /checkpoint");
   ck_hash c = {.slot = slot, .h = FNV_OFFSET};
+  int64_t used[2] = {0, 0};
+  if (H5Lexists(g, "used", H5P_DEFAULT) > 0) {
+    hid_t d = H5Dopen2(g, "used", H5P_DEFAULT);
+    hsize_t dims[H5S_MAX_RANK] = {0};
+    if (d < 0 || dataset_dims(d, dims) != 1 || dims[0] != 2 ||
+        H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, used) < 0 || used[slot] < 0)
+      c.failed = 1, snprintf(c.what, sizeof c.what, "/checkpoint/used");
+    if (d >= 0) H5Dclose(d);
+    c.u_len = used[slot] > 0 ? (hsize_t)used[slot] : 0;
+  }
+  H5Eclear2(H5E_DEFAULT);
   hsize_t idx = 0;
-  herr_t rc = H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, hash_member, &c);
+  herr_t rc = c.failed ? -1 : H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, hash_member, &c);
   H5Gclose(g);
   if (rc < 0 || c.failed)
     return h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot read %s for its checksum", c.failed ? c.what : "/checkpoint");
@@ -1489,6 +1552,21 @@ static afsim_status check_checkpoint(hid_t f, const char *path, const afsim_conf
 /* Read the active checkpoint slot of file f into ck and check it against the file
  * (check_checkpoint; cfg: the file's configuration). ck->u NULL: everything but the
  * state is filled (the checks still run, on a buffer of their own). */
+/* Values of /checkpoint/u slot holds: /checkpoint/used (refining runs), else all len;
+ * an unreadable or implausible record counts as all (the checksum then refuses it). */
+static size_t slot_used(hid_t f, int slot, size_t len) {
+  if (H5Lexists(f, "checkpoint/used", H5P_DEFAULT) <= 0) return len;
+  int64_t used[2] = {0, 0};
+  hid_t d = H5Dopen2(f, "checkpoint/used", H5P_DEFAULT);
+  hsize_t dims[H5S_MAX_RANK] = {0};
+  int ok = d >= 0 && dataset_dims(d, dims) == 1 && dims[0] == 2 &&
+           H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, used) >= 0;
+  if (d >= 0) H5Dclose(d);
+  H5Eclear2(H5E_DEFAULT);
+  if (ok && used[slot] == 0) return 0; /* never written: fill values (zeros) */
+  return ok && used[slot] > 0 && (uint64_t)used[slot] < len ? (size_t)used[slot] : len;
+}
+
 static afsim_status read_checkpoint(hid_t f, const char *path, const afsim_config *cfg, afsim_checkpoint *ck,
                                     afsim_error *err) {
   if (H5Lexists(f, "checkpoint", H5P_DEFAULT) <= 0) {
@@ -1533,9 +1611,12 @@ static afsim_status read_checkpoint(hid_t f, const char *path, const afsim_confi
         H5Dread(step, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, sv) < 0 ||
         H5Dread(count, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, cv) < 0)
       st = h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot read /checkpoint");
+    got.used = st == AFSIM_OK ? slot_used(f, (int)slot, len) : len;
+    if (got.used == 0) got.used = len;
     if (st == AFSIM_OK && len > 0) {
+      memset(got.u + got.used, 0, (len - got.used) * sizeof(double));
       hid_t fs = H5Dget_space(u);
-      hsize_t start[2] = {(hsize_t)slot, 0}, cnt[2] = {1, len}, n = len;
+      hsize_t start[2] = {(hsize_t)slot, 0}, cnt[2] = {1, got.used}, n = got.used;
       hid_t ms = H5Screate_simple(1, &n, NULL);
       if (fs < 0 || ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) < 0 ||
           H5Dread(u, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, got.u) < 0)
@@ -1813,6 +1894,10 @@ static afsim_status open_for_append(afsim_runfile *rf, afsim_config *cfg, afsim_
   if (H5Lexists(rf->file, "checkpoint/grid", H5P_DEFAULT) > 0) rf->ck_grid = H5Dopen2(rf->file, "checkpoint/grid", H5P_DEFAULT);
   rf->ck_sum = H5Lexists(rf->file, "checkpoint/checksum", H5P_DEFAULT) > 0
                    ? H5Dopen2(rf->file, "checkpoint/checksum", H5P_DEFAULT) : -1;
+  if (H5Lexists(rf->file, "checkpoint/used", H5P_DEFAULT) > 0) {
+    rf->ck_used = H5Dopen2(rf->file, "checkpoint/used", H5P_DEFAULT);
+    for (int k = 0; k < 2; k++) rf->slot_used[k] = slot_used(rf->file, k, rf->state_len);
+  }
   int64_t slot = -1;
   if (st == AFSIM_OK && H5Dread(rf->ck_active, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &slot) < 0)
     st = h5u_fail(err, AFSIM_ERR_IO, rf->part, "cannot read /checkpoint/active");
