@@ -40,19 +40,29 @@ int afsim_dist_run_is_root(const afsim_dist_run *dist) {
 }
 
 afsim_status afsim_dist_run_worker(afsim_dist_run *dist, const afsim_config *cfg, const afsim_run_opts *opts,
-                                   afsim_run_result *res, afsim_error *err) {
+                                   afsim_dist_integrate_fn integrate, void *ctx, afsim_run_result *res,
+                                   afsim_error *err) {
   (void)dist;
   (void)cfg;
   (void)opts;
+  (void)integrate;
+  (void)ctx;
   (void)res;
   return afsim_error_set(err, AFSIM_ERR_INPUT, "this afsim was built without MPI (-DAFSIM_MPI=OFF)");
 }
 
-void afsim_dist_run_start(afsim_dist_run *dist, afsim_driver_opts *d, double h, double *u) {
+afsim_status afsim_dist_run_start(afsim_dist_run *dist, afsim_driver_opts *d, double h, double *u, int nx, int ny,
+                                  long samples, int refine, afsim_error *err) {
   (void)dist;
   (void)d;
   (void)h;
   (void)u;
+  (void)nx;
+  (void)ny;
+  (void)samples;
+  (void)refine;
+  (void)err;
+  return AFSIM_OK;
 }
 
 const afsim_system *afsim_dist_run_system(afsim_dist_run *dist) {
@@ -73,6 +83,49 @@ const afsim_observer *afsim_dist_run_observer(afsim_dist_run *dist, const afsim_
 void afsim_dist_run_gather(afsim_dist_run *dist, double *u) {
   (void)dist;
   (void)u;
+}
+
+/* Refinement of distributed runs: run.c calls these only with a distributed run (never here);
+ * the sums and minima over one process are the values themselves. */
+afsim_status afsim_dist_run_regrid(afsim_dist_run *dist, int nx, int ny, int ok, afsim_error *err) {
+  (void)dist;
+  (void)nx;
+  (void)ny;
+  (void)ok;
+  return afsim_error_set(err, AFSIM_ERR_INPUT, "this afsim was built without MPI (-DAFSIM_MPI=OFF)");
+}
+
+afsim_pde *afsim_dist_run_pde(afsim_dist_run *dist) {
+  (void)dist;
+  return NULL;
+}
+
+void afsim_dist_run_grid(const afsim_dist_run *dist, int *nx, int *ny) {
+  (void)dist;
+  (void)nx;
+  (void)ny;
+}
+
+void afsim_dist_run_gather_from(afsim_dist_run *dist, const double *u_local, double *u_global) {
+  (void)dist;
+  (void)u_local;
+  (void)u_global;
+}
+
+void afsim_dist_run_scatter(afsim_dist_run *dist, const double *u_global) {
+  (void)dist;
+  (void)u_global;
+}
+
+void afsim_dist_sum(double *values, int n) {
+  (void)values;
+  (void)n;
+}
+
+void afsim_dist_min_at(double *values, double *where, int n) {
+  (void)values;
+  (void)where;
+  (void)n;
 }
 
 void afsim_dist_run_finish(afsim_dist_run *dist, afsim_status rc, const afsim_error *err,
