@@ -41,7 +41,7 @@ static void usage(FILE *f) {
           "afsim %s - pattern formation in active fluids regulated by chemical species\n"
           "(Das, Chaudhuri, Sinha, \"From Order to Chimeras\")\n\n"
           "usage: afsim COMMAND [CONFIG.ini] [--set SECTION.KEY=VALUE]... [options]\n"
-          "       afsim COMMAND --help | afsim help COMMAND | afsim --version\n"
+          "       afsim COMMAND --help | afsim help COMMAND | afsim --version | afsim --build-info\n"
           "conventions of every command (docs/cli.md): --jobs N, --transient T0, --quiet, --json;\n"
           "data (tables, JSON) on stdout, messages and summaries on stderr\n\ncommands:\n",
           afsim_version());
@@ -57,6 +57,17 @@ static void usage(FILE *f) {
           keys ? keys : "");
   free(keys);
   fprintf(f, "\nexit codes: 0 success, 1 run failed (e.g. blow-up), 2 bad input, 130/143 interrupted\n");
+}
+
+/* afsim --build-info: the version line of --version, then one "name: value" line per build
+ * option (docs/cli.md); the tests read "mpi:" to skip what needs MPI (tests/clitest.sh). */
+static void build_info(void) {
+#ifdef AFSIM_HAVE_MPI /* -DAFSIM_MPI=OFF leaves it undefined: cmake/mpi.cmake */
+  const char *mpi = "yes";
+#else
+  const char *mpi = "no";
+#endif
+  printf("afsim %s\nmpi: %s\n", afsim_version(), mpi);
 }
 
 int main(int argc, char **argv) {
@@ -81,6 +92,10 @@ int main(int argc, char **argv) {
   }
   if (strcmp(argv[1], "--version") == 0) {
     printf("afsim %s\n", afsim_version());
+    return CLI_OK;
+  }
+  if (strcmp(argv[1], "--build-info") == 0) {
+    build_info();
     return CLI_OK;
   }
   for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)

@@ -28,7 +28,7 @@ if(NOT AFSIM_SANITIZE)
   foreach(script ${cli_tests})
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:afsim_cli> ${PROJECT_SOURCE_DIR})
-    set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 600
+    set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 600 SKIP_RETURN_CODE 77
       ENVIRONMENT "OMP_NUM_THREADS=1;AFSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
   endforeach()
 endif()

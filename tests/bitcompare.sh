@@ -13,7 +13,8 @@
 #   tests/bitcompare.sh digest AFSIM [fast]        SHA-256 of each canonical text, one a line
 #   tests/bitcompare.sh check AFSIM REF            digest (fast) against the committed list REF
 #                                                  (tests/bitcompare.ref; the ctest form)
-# "fast" drops the slower commands (2D, phase, bifurcation, figures) for the ctest form.
+# "fast" drops the slower commands (2D, phase, bifurcation, figures) for the ctest form; it runs
+# nothing under mpirun, so a tree built without MPI checks it against the same digests.
 # Needs h5dump (hdf5-tools). Exit 0: identical; 1: a difference (listed); 2: usage.
 set -u
 export OMP_NUM_THREADS=1 LC_ALL=C
@@ -54,7 +55,12 @@ commands() {
   run "$A" run "$EX/fig12.ini" --set domain.Nx=64 --set domain.Ny=16 --set time.T=4 --set output.every=0.05 --set output.snapshots= \
     -o 2d.h5 --quiet --json
   run "$A" analyze 2d.h5 --json -o analyze_2d.h5
-  if command -v mpirun > /dev/null 2>&1; then # the distributed back-end (FFTW-MPI slabs)
+  # the distributed back-end (FFTW-MPI slabs); not in a binary built without MPI (its
+  # --build-info says "mpi: no"), whose later commands keep their numbers
+  if "$A" --build-info 2> /dev/null | grep -qx 'mpi: no'; then
+    echo "bitcompare: skipped the distributed 2D run (mpirun -np 2): this afsim was built without MPI" >&2
+    n=$((n + 1))
+  elif command -v mpirun > /dev/null 2>&1; then
     local mpi="mpirun --oversubscribe -np 2"
     [ "$(id -u)" = 0 ] && mpi="mpirun --oversubscribe --allow-run-as-root -np 2"
     run $mpi "$A" run "$EX/fig12.ini" --set domain.Nx=64 --set domain.Ny=16 --set time.T=1 \
@@ -175,7 +181,7 @@ case "${1:-}" in
     fi
     ;;
   *)
-    sed -n '2,17p' "$0" >&2
+    sed -n '2,18p' "$0" >&2
     exit 2
     ;;
 esac

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # -DAFSIM_MPI=OFF (cmake/mpi.cmake): configure and build a tree without MPI in a scratch
-# directory (once, -j2: the command and the unit tests), check that nothing of MPI is compiled
-# in or linked, run its unit tests, and check that what needs MPI is refused with "this afsim
-# was built without MPI" (exit 2) while a plain run works.
+# directory (once, -j2), check that nothing of MPI is compiled in or linked, run its whole
+# ctest (every test passes or, cli_mpirefine, is skipped; the checks that need MPI are skipped
+# one by one inside the others: have_mpi in tests/clitest.sh), and check that what needs MPI
+# is refused with "this afsim was built without MPI" (exit 2) while a plain run works.
 # Usage: build_nompi.sh SOURCE_DIR   (ctest entry build_nompi, label slow: tests/layer.cmake)
 set -u
 SRC=$(cd "${1:?source dir}" && pwd)
@@ -15,11 +16,9 @@ trap 'rm -rf "$B"' EXIT
 t0=$(date +%s)
 cmake -S "$SRC" -B "$B" -DCMAKE_BUILD_TYPE=Release -DAFSIM_MPI=OFF >"$B/configure.log" 2>&1
 check "[ $? -eq 0 ] && grep -q 'afsim: MPI OFF' '$B/configure.log'" "($(tail -5 "$B/configure.log"))"
-# the unit tests and the command, nothing else (checks, benchmarks, the Python module)
-UNITS=$(cd "$B" && ctest -N -L unit | awk '/Test +#/ {print $3}')
-check "[ -n \"\$UNITS\" ]"
-nice cmake --build "$B" -j2 --target afsim_cli $UNITS >"$B/build.log" 2>&1
-check "[ $? -eq 0 ]" "($(grep -E 'error|warning' "$B/build.log" | head -5))"
+# everything its ctest needs (the command, the tests, the Python module)
+nice cmake --build "$B" -j2 >"$B/build.log" 2>&1
+check "[ $? -eq 0 ] && ! grep -q 'warning' '$B/build.log'" "($(grep -E 'error|warning' "$B/build.log" | head -5))"
 t1=$(date +%s)
 echo "MPI=OFF tree: configured and built in $((t1 - t0)) s"
 # no MPI in the build: neither mpi.h / fftw3-mpi on a compile line nor MPI in the binary
@@ -27,9 +26,16 @@ check "! grep -qiE 'openmpi|mpich|fftw3-mpi|spectral_mpi\\.c|run_mpi\\.c' '$B/co
 check "grep -q 'spectral_nompi.c' '$B/compile_commands.json' && grep -q 'run_nompi.c' '$B/compile_commands.json'"
 check "! ldd '$B/afsim' | grep -qiE 'libmpi|fftw3_mpi'"
 check "! nm -u '$B/afsim' | grep -qE ' MPI_|fftw_mpi_'"
-(cd "$B" && OMP_NUM_THREADS=1 ctest -L unit -j2 >"$B/unit.log" 2>&1)
-check "[ $? -eq 0 ]" "($(grep -E 'Failed|tests passed' "$B/unit.log"))"
-grep -E 'tests passed' "$B/unit.log"
+check "'$B/afsim' --build-info | grep -qx 'mpi: no'"
+# its whole ctest (a plain ctest: not build_nompi itself, configuration slow): all pass, none
+# disabled, cli_mpirefine skipped (exit 77) and no other; the MPI checks skipped inside are listed
+(cd "$B" && OMP_NUM_THREADS=1 ctest -j2 --output-on-failure -V >"$B/ctest.log" 2>&1)
+check "[ $? -eq 0 ]" "($(grep -E '\*\*\*Failed|\(Failed\)|tests passed' "$B/ctest.log"))"
+check "grep -q '100% tests passed' '$B/ctest.log' && ! grep -q '(Disabled)' '$B/ctest.log'"
+check "[ \"\$(grep -E 'Test +#[0-9]+: .*Skipped' '$B/ctest.log' | awk '{print \$4}')\" = cli_mpirefine ]" \
+  "($(grep -E 'Skipped' "$B/ctest.log"))"
+grep -E 'tests passed|Total Test time' "$B/ctest.log"
+grep -E '^[0-9]+: skipped: ' "$B/ctest.log" | sort -u
 # a plain run works; what needs MPI is refused, exit 2, nothing written
 cd "$B"
 ./afsim run --set domain.N=64 --set time.T=0.5 -o "$B/plain.h5" --quiet >/dev/null 2>&1

@@ -83,9 +83,7 @@ for ini in fig11_central fig11_two_random fig12 fig13_pe80 fig13_pe50; do
 done
 
 # --- distributed (MPI, P = 2): equals the one-process run; resume; agreed watchdog; 1D refused ---
-if command -v mpirun >/dev/null 2>&1; then
-  MPIRUN="mpirun --oversubscribe -np 2"
-  [ "$(id -u)" = 0 ] && MPIRUN="mpirun --oversubscribe --allow-run-as-root -np 2"
+if have_mpi "the distributed 2D runs (mpirun -np 2 against one process, resume, blow-up, 1D refused)"; then
   # the fixed-grid solver (refinement of distributed runs: cli_mpirefine.sh)
   PAR="$SMALL --set domain.Ny=26 --set init.type=gauss2 --set init.amp=0.2 --set time.T=2 --set domain.refine=off"
   for scheme in etdrk4 adaptive; do

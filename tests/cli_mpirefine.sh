@@ -10,12 +10,12 @@ AFSIM=$1
 TMP=$(mktemp -d "${AFSIM_TEST_TMP:-/tmp}/cli_mpirefine.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
 source "$(dirname "$0")/clitest.sh"
-if ! command -v mpirun >/dev/null 2>&1; then
-  echo "mpirun not found: nothing to test"
-  exit 0
+# every check needs MPI: built without it, the whole test is skipped (exit 77: ctest's
+# SKIP_RETURN_CODE, tests/CMakeLists.txt), reported "Skipped" by ctest
+if ! have_mpi "cli_mpirefine, every check (refinement of distributed 2D runs)"; then
+  [ "$fail" -eq 0 ] && exit 77
+  exit 1
 fi
-MPIRUN="mpirun --oversubscribe -np 2"
-[ "$(id -u)" = 0 ] && MPIRUN="mpirun --oversubscribe --allow-run-as-root -np 2"
 # same FILE1 FILE2 [h5diff options] DATASET DATASET: h5diff finds no difference
 same() { local a=$1 b=$2; shift 2; h5diff "${@:1:$#-2}" "$a" "$b" "${@: -2}" >/dev/null 2>&1; }
 

@@ -52,10 +52,11 @@ for line in "${lines[@]}"; do
     fi
   done <<< "$SHORTEN"
   count=$((count + 1))
+  case "$line" in mpirun\ *) have_mpi "README line '$line'" || continue ;; esac
   start=$(date +%s.%N)
   (cd "$TMP" && eval "$line $extra") > "$TMP/out_$count.txt" 2> "$TMP/err.txt"
-  case "$line" in *" -o sw.h5"*) cp "$TMP/out_$count.txt" "$TMP/sw.json" ;; *" -o sw_mpi.h5"*) cp "$TMP/out_$count.txt" "$TMP/sw_mpi.json" ;; esac
   rc=$?
+  case "$line" in *" -o sw.h5"*) cp "$TMP/out_$count.txt" "$TMP/sw.json" ;; *" -o sw_mpi.h5"*) cp "$TMP/out_$count.txt" "$TMP/sw_mpi.json" ;; esac
   # `export` must act on the later lines: run it in this shell too
   case "$line" in export\ *) eval "$line" ;; esac
   took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
@@ -71,18 +72,23 @@ done <<< "$SHORTEN"
 # what the commands wrote
 check "[ -s '$TMP/run.h5' ] && [ -s '$TMP/kymo.png' ] && [ -s '$TMP/chimera.h5' ]"
 check "[ -s '$TMP/pd.h5' ] && is_png '$TMP/pd.png' && is_png '$TMP/g_timeseries.png' && [ -s '$TMP/bif.h5' ]"
-check "[ -s '$TMP/sw.h5' ] && [ -s '$TMP/sw_mpi.h5' ] && [ -s '$TMP/fig12.h5' ]"
+check "[ -s '$TMP/sw.h5' ]"
 check "[ \"\$(attr '$TMP/run.h5' status)\" = complete ]" "(resumed run.h5: status $(attr "$TMP/run.h5" status))"
 
 # the sweep shown works: every run complete, on threads and on 2 MPI ranks (their --json)
-for f in sw sw_mpi; do
-  check "grep -q '\"runs_total\": 168' '$TMP/$f.json' && grep -q '\"runs_failed\": 0' '$TMP/$f.json'" \
-    "($f: $(cat "$TMP/$f.json" 2>/dev/null))"
-done
-check "grep -q '\"ranks\": 2' '$TMP/sw_mpi.json'" "(the MPI sweep did not run on 2 ranks)"
+sweep_done() {
+  check "grep -q '\"runs_total\": 168' '$TMP/$1.json' && grep -q '\"runs_failed\": 0' '$TMP/$1.json'" \
+    "($1: $(cat "$TMP/$1.json" 2>/dev/null))"
+}
+sweep_done sw
+if have_mpi "what the README's mpirun lines wrote (sw_mpi.h5: every run complete, on 2 ranks; fig12.h5)"; then
+  check "[ -s '$TMP/sw_mpi.h5' ] && [ -s '$TMP/fig12.h5' ]"
+  sweep_done sw_mpi
+  check "grep -q '\"ranks\": 2' '$TMP/sw_mpi.json'" "(the MPI sweep did not run on 2 ranks)"
+fi
 
 # mpirun as root: the flag works as well as the variables (and without either it is refused)
-if [ "$(id -u)" -eq 0 ]; then
+if [ "$(id -u)" -eq 0 ] && have_mpi "mpirun as root (--allow-run-as-root; refused without it)"; then
   (cd "$TMP" && env -u OMPI_ALLOW_RUN_AS_ROOT -u OMPI_ALLOW_RUN_AS_ROOT_CONFIRM mpirun --allow-run-as-root -np 2 \
     build/afsim sweep --vary Pe=10,12 --set time.T=1 -o flag.h5 --quiet) > /dev/null 2> "$TMP/err.txt"
   check "[ $? -eq 0 ] && [ -s '$TMP/flag.h5' ]" "(mpirun --allow-run-as-root: $(tail -2 "$TMP/err.txt"))"

@@ -24,6 +24,12 @@ check "[ ! -e '$TMP/no' ]"
 "$AFSIM" --help | grep -q "imex-euler"; check "[ $? -eq 0 ]"
 "$AFSIM" run --help | grep -q -- "--resume"; check "[ $? -eq 0 ]"
 "$AFSIM" --version | grep -q "afsim [0-9]"; check "[ $? -eq 0 ]"
+# --build-info: the --version line, then whether MPI is built in, as the binary's libraries say
+"$AFSIM" --build-info > "$TMP/info"
+check "[ $? -eq 0 ] && [ \"\$(head -1 '$TMP/info')\" = \"\$('$AFSIM' --version)\" ]" "($(cat "$TMP/info"))"
+mpi_linked=no
+ldd "$AFSIM" | grep -q 'libmpi' && mpi_linked=yes
+check "grep -qx 'mpi: $mpi_linked' '$TMP/info'" "(ldd says MPI $mpi_linked: $(cat "$TMP/info"))"
 
 # --- a run: file layout, attributes, JSON ---
 "$AFSIM" run $SMALL -o "$TMP/a.h5" --json > "$TMP/a.json"

@@ -79,3 +79,28 @@ signal_after() {
   wait $pid 2>/dev/null
   rc=$?
 }
+
+# have_mpi WHAT: whether the MPI checks WHAT can run: AFSIM was built with MPI (afsim --build-info
+# says "mpi: yes") and mpirun is there; then MPIRUN is set (2 ranks; as root with
+# --allow-run-as-root). Built without MPI (-DAFSIM_MPI=OFF): prints "skipped: WHAT (...)" and
+# fails, so `if have_mpi WHAT; then ...; fi` skips exactly those checks. Built with MPI but no
+# mpirun, or --build-info not saying either: a failure (bad), not a skip.
+have_mpi() {
+  local built
+  built=$("$AFSIM" --build-info | sed -n 's/^mpi: //p')
+  if [ "$built" = no ]; then
+    echo "skipped: $1 (this afsim was built without MPI: -DAFSIM_MPI=OFF)"
+    return 1
+  fi
+  if [ "$built" != yes ]; then
+    bad "afsim --build-info does not say whether it was built with MPI ('$built'): $1 not tested"
+    return 1
+  fi
+  if ! command -v mpirun >/dev/null 2>&1; then
+    bad "mpirun not found, though this afsim was built with MPI: $1 not tested"
+    return 1
+  fi
+  MPIRUN="mpirun --oversubscribe -np 2"
+  [ "$(id -u)" = 0 ] && MPIRUN="mpirun --oversubscribe --allow-run-as-root -np 2"
+  return 0
+}
