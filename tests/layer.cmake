@@ -1,8 +1,9 @@
 # Layering (#12 items 3-6). build_nompi: a tree configured with -DAFSIM_MPI=OFF in a scratch
 # directory, built once (-j2), its whole ctest run (what needs MPI skipped), MPI refused
-# with a clear error (tests/build_nompi.sh). It builds a second tree (minutes: 17 min on the
-# shared 2-core machine under load), so it is label `slow` and configuration `slow`: a plain
-# `ctest` (and `make test`) leaves it out, `ctest -C slow -L slow` runs it.
+# with a clear error (tests/build_nompi.sh). It builds and tests a second tree (7 min on the
+# shared 2-core machine at a load of 4; the build alone took 17 min under a load of 24), so
+# it is label `slow` and configuration `slow`: a plain `ctest` (and `make test`) leaves it
+# out, `ctest -C slow -L slow` runs it.
 if(NOT AFSIM_SANITIZE)
   add_test(NAME build_nompi CONFIGURATIONS slow
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_nompi.sh ${PROJECT_SOURCE_DIR})
