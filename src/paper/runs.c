@@ -17,9 +17,17 @@
 #include "paper_internal.h"
 
 /* 1D runs: L = 150, R = 1, alpha = 0.1, a Gaussian bump at the centre (defaults). Costs are
- * seconds on a quiet core (measured, loaded machine, divided by ~2). */
+ * seconds on a quiet core (measured, loaded machine, divided by ~2; 2D and sweeps: CPU
+ * seconds measured with the tolerances below).
+ * Time tolerances (docs/numerics.md, "Time tolerances of the paper's runs"): the named 1D
+ * runs keep the defaults (rtol 1e-6, atol 1e-9: their samples keep I >= -1e-6); the 2D
+ * runs and the sweeps use TOL_FIG, with which their figures' values are unchanged (2D: to
+ * 4 digits) or within the spread between two realizations (S and class of a chaotic
+ * sweep point), for 3-5 times fewer steps. */
+#define TOL_FIG "time.rtol=1e-4 time.atol=1e-6 "
+#define TOL_SWEEP TOL_FIG
 #define BASE1 "model.R=1 model.alpha=0.1 domain.L=150 init.type=gauss "
-#define BASE2 "domain.dim=2 model.R=1 model.alpha=0.1 model.eps=3 time.scheme=adaptive "
+#define BASE2 "domain.dim=2 model.R=1 model.alpha=0.1 model.eps=3 time.scheme=adaptive " TOL_FIG
 #define GAL "model.R=1 model.alpha=0.1 model.stress=linear domain.dealias=2/3 time.rtol=1e-9 time.atol=1e-12 output.every=0.1 "
 
 const paper_run_def paper_runs[] = {
@@ -61,25 +69,25 @@ const paper_run_def paper_runs[] = {
      BASE2 "model.Pe=40 model.beta=3 domain.Lx=5 domain.Ly=5 domain.Nx=160 domain.Ny=160 time.T=60 "
            "output.every=0.25 output.snapshots=58,58.5,59,59.5,60",
      "domain.Nx=48 domain.Ny=48 time.T=4 output.every=0.05 output.snapshots=2,2.5,3,3.5,4", NULL, NULL,
-     "fig11_central.ini", 60},
+     "fig11_central.ini", 7},
     {"c2d_two", PAPER_SIM,
      BASE2 "model.Pe=40 model.beta=3 domain.Lx=5 domain.Ly=5 domain.Nx=160 domain.Ny=160 time.T=60 init.type=gauss2 "
            "init.seed=3 output.every=0.25 output.snapshots=58,58.5,59,59.5,60",
      "domain.Nx=48 domain.Ny=48 time.T=4 output.every=0.05 output.snapshots=2,2.5,3,3.5,4", NULL, NULL,
-     "fig11_two_random.ini", 60},
+     "fig11_two_random.ini", 8},
     {"c2d_band", PAPER_SIM,
      BASE2 "model.Pe=40 model.beta=3 domain.Lx=20 domain.Ly=5 domain.Nx=640 domain.Ny=160 time.T=60 "
            "output.every=0.25 output.snapshots=57.75,58.5,59.25,60",
      "domain.Nx=128 domain.Ny=32 time.T=4 output.every=0.05 output.snapshots=1.75,2.5,3.25,4", NULL, NULL,
-     "fig12.ini", 240},
+     "fig12.ini", 46},
     {"c2d_pe80", PAPER_SIM,
      BASE2 "model.Pe=80 model.beta=3 domain.Lx=5 domain.Ly=5 domain.Nx=160 domain.Ny=160 time.T=50 "
            "output.every=0.25 output.section_y=2.5",
-     "domain.Nx=48 domain.Ny=48 time.T=4 output.every=0.05", NULL, NULL, "fig13_pe80.ini", 80},
+     "domain.Nx=48 domain.Ny=48 time.T=4 output.every=0.05", NULL, NULL, "fig13_pe80.ini", 19},
     {"c2d_pe50", PAPER_SIM,
      BASE2 "model.Pe=50 model.beta=3 domain.Lx=15 domain.Ly=15 domain.Nx=480 domain.Ny=480 time.T=60 "
            "output.every=0.5 output.section_y=7.5",
-     "domain.Nx=96 domain.Ny=96 time.T=4 output.every=0.05", NULL, NULL, "fig13_pe50.ini", 600},
+     "domain.Nx=96 domain.Ny=96 time.T=4 output.every=0.05", NULL, NULL, "fig13_pe50.ini", 118},
     /* ---- Galerkin models (Appendix A): spec "modes variant mean" ---- */
 /* One Galerkin model: Pe, beta, L, N of the PDE it projects, spec "modes variant mean". */
 #define GRUN(name, pe, beta, L, N, spec, example)                                                               \
@@ -104,14 +112,14 @@ const paper_run_def paper_runs[] = {
 #undef GRUN
     /* ---- sweeps: spec = --vary specifications separated by ';' ---- */
     {"s_vs_pe", PAPER_SWEEP,
-     "model.beta=2 model.alpha=0.1 domain.L=150 domain.N=512 time.T=1000 time.scheme=adaptive init.type=gauss "
-     "output.every=0.5",
-     "time.T=150", "model.R=1,0.25;model.Pe:10:30:21", "model.R=1,0.25;model.Pe:10:30:6", "fig9_sweep.ini", 4},
+     "model.beta=2 model.alpha=0.1 domain.L=150 domain.N=512 time.T=1000 time.scheme=adaptive " TOL_SWEEP
+     "init.type=gauss output.every=0.5",
+     "time.T=150", "model.R=1,0.25;model.Pe:10:30:21", "model.R=1,0.25;model.Pe:10:30:6", "fig9_sweep.ini", 25},
     {"symbols", PAPER_SWEEP,
-     "model.R=1 model.alpha=0.1 domain.L=150 domain.N=512 time.T=500 time.scheme=adaptive init.type=gauss "
-     "output.every=0.5",
+     "model.R=1 model.alpha=0.1 domain.L=150 domain.N=512 time.T=500 time.scheme=adaptive " TOL_SWEEP
+     "init.type=gauss output.every=0.5",
      "time.T=100", "model.beta:0.5:3:6;model.Pe:4:36:9", "model.beta:0.5:3:3;model.Pe:4:36:5", "fig2a_symbols.ini",
-     2.5},
+     15},
     /* ---- bifurcation diagram (Fig. 1a inset): spec = KEY:start:stop:count ---- */
     {"bif", PAPER_BIF,
      "model.beta=3 model.alpha=0.1 model.R=1 domain.L=150 domain.N=256 time.T=1500 output.every=0.25",
