@@ -1170,6 +1170,20 @@ static afsim_status read_failed(afsim_error *err, const char *path, const char *
   return h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot read %s of /%s", what, name);
 }
 
+/* Read the hyperslab (start, stride, count, block; NULL stride/block: 1) of dataset d into
+ * out, whose memory space has mrank dimensions mdims. Returns < 0 on failure, with *bad_sum
+ * set when a checksum did not match (read_failed's message). */
+static herr_t read_hyperslab(hid_t d, const hsize_t *start, const hsize_t *stride, const hsize_t *cnt,
+                             const hsize_t *block, int mrank, const hsize_t *mdims, double *out, int *bad_sum) {
+  hid_t fs = d >= 0 ? H5Dget_space(d) : -1, ms = H5Screate_simple(mrank, mdims, NULL);
+  herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, stride, cnt, block) : -1;
+  if (rc >= 0) rc = H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out);
+  *bad_sum = rc < 0 && checksum_failed();
+  if (ms >= 0) H5Sclose(ms);
+  if (fs >= 0) H5Sclose(fs);
+  return rc;
+}
+
 /* A run file is a regular file: a FIFO or a device would block the open (until a writer
  * comes) or be read as a stream, which HDF5 cannot do; refused at once instead. */
 static afsim_status check_regular(const char *path, afsim_error *err) {
@@ -1521,12 +1535,8 @@ static afsim_status check_checkpoint(hid_t f, const char *path, const afsim_conf
   double ts = NAN;
   hid_t td = H5Dopen2(f, "t", H5P_DEFAULT);
   hsize_t at = (hsize_t)(ck->sample_count - 1), one = 1;
-  hid_t fs = td >= 0 ? H5Dget_space(td) : -1, ms = H5Screate_simple(1, &one, NULL);
-  herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, &at, NULL, &one, NULL) : -1;
-  if (rc >= 0) rc = H5Dread(td, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, &ts);
-  int bad_sum = rc < 0 && checksum_failed();
-  if (ms >= 0) H5Sclose(ms);
-  if (fs >= 0) H5Sclose(fs);
+  int bad_sum;
+  herr_t rc = read_hyperslab(td, &at, NULL, &one, NULL, 1, &one, &ts, &bad_sum);
   if (td >= 0) H5Dclose(td);
   if (rc < 0) {
     char what[64];
@@ -1711,15 +1721,9 @@ const afsim_config *afsim_runreader_config(const afsim_runreader *r) { return &r
 afsim_status afsim_runreader_times(afsim_runreader *r, double *t, afsim_error *err) {
   h5u_quiet();
   if (r->nt == 0) return AFSIM_OK;
-  hid_t fs = H5Dget_space(r->t);
   hsize_t start = 0, count = (hsize_t)r->nt;
-  hid_t ms = H5Screate_simple(1, &count, NULL);
-  herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) : -1;
-  if (rc >= 0) rc = H5Dread(r->t, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, t);
-  int bad_sum = rc < 0 && checksum_failed();
-  if (ms >= 0) H5Sclose(ms);
-  if (fs >= 0) H5Sclose(fs);
-  if (rc < 0) return read_failed(err, r->path, "t", "the times", bad_sum);
+  int bad_sum;
+  if (read_hyperslab(r->t, &start, NULL, &count, NULL, 1, &count, t, &bad_sum) < 0) return read_failed(err, r->path, "t", "the times", bad_sum);
   return AFSIM_OK;
 }
 
@@ -1760,13 +1764,8 @@ afsim_status afsim_runreader_fields(afsim_runreader *r, const char *name, long f
                            first + count, name, r->nt);
   if (count == 0) return AFSIM_OK;
   hsize_t start[3] = {(hsize_t)first, 0, 0}, cnt[3] = {(hsize_t)count, r->dim == 2 ? r->ny : r->nx, r->nx};
-  hid_t fs = H5Dget_space(d), ms = H5Screate_simple(r->dim + 1, cnt, NULL);
-  herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) : -1;
-  if (rc >= 0) rc = H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out);
-  int bad_sum = rc < 0 && checksum_failed();
-  if (ms >= 0) H5Sclose(ms);
-  if (fs >= 0) H5Sclose(fs);
-  if (rc < 0) {
+  int bad_sum;
+  if (read_hyperslab(d, start, NULL, cnt, NULL, r->dim + 1, cnt, out, &bad_sum) < 0) {
     char what[96];
     snprintf(what, sizeof what, "samples [%ld, %ld)", first, first + count);
     return read_failed(err, r->path, name, what, bad_sum);
@@ -1787,13 +1786,8 @@ afsim_status afsim_runreader_series(afsim_runreader *r, const char *name, size_t
   start[0] = 0;
   if (r->dim == 2) start[1] = site / r->nx, start[2] = site % r->nx;
   else start[1] = site;
-  hid_t fs = H5Dget_space(d), ms = H5Screate_simple(1, &n, NULL);
-  herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) : -1;
-  if (rc >= 0) rc = H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out);
-  int bad_sum = rc < 0 && checksum_failed();
-  if (ms >= 0) H5Sclose(ms);
-  if (fs >= 0) H5Sclose(fs);
-  if (rc < 0) {
+  int bad_sum;
+  if (read_hyperslab(d, start, NULL, cnt, NULL, 1, &n, out, &bad_sum) < 0) {
     char what[96];
     snprintf(what, sizeof what, "the series at point %zu", site);
     return read_failed(err, r->path, name, what, bad_sum);
@@ -1818,13 +1812,8 @@ afsim_status afsim_runreader_section(afsim_runreader *r, const char *name, int i
   if (r->dim == 2) start[1] = (hsize_t)iy;
   else cnt[1] = r->nx;
   hsize_t mdim[2] = {(hsize_t)count, r->nx};
-  hid_t fs = H5Dget_space(d), ms = H5Screate_simple(2, mdim, NULL);
-  herr_t rc = fs >= 0 && ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, step, cnt, block) : -1;
-  if (rc >= 0) rc = H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out);
-  int bad_sum = rc < 0 && checksum_failed();
-  if (ms >= 0) H5Sclose(ms);
-  if (fs >= 0) H5Sclose(fs);
-  if (rc < 0) {
+  int bad_sum;
+  if (read_hyperslab(d, start, step, cnt, block, 2, mdim, out, &bad_sum) < 0) {
     char what[96];
     if (r->dim == 2) snprintf(what, sizeof what, "row %d of samples %ld to %ld", iy, first, first + (count - 1) * stride);
     else snprintf(what, sizeof what, "samples %ld to %ld", first, first + (count - 1) * stride);
