@@ -267,7 +267,12 @@ static void html_run_row(FILE *f, const paper_run_def *r, int quick) {
     if (jx == 0) run_grid(r, m, grid, sizeof grid);
   }
   run_status(r, nj, nfail, status, sizeof status);
-  if (!grid[0]) snprintf(grid, sizeof grid, "%s", r->kind == PAPER_SWEEP ? "N = 512 (fixed) per run" : "-");
+  /* a sweep's runs start at the configured N and, in the full report, refine as each needs
+   * (domain.refine = auto; --quick keeps the grid fixed); a sweep keeps no grid record */
+  if (!grid[0] && r->kind == PAPER_SWEEP)
+    snprintf(grid, sizeof grid, "%s", quick ? "N = 512 (fixed) per run"
+                                            : "from N = 512, refined per run as needed (domain.refine = auto)");
+  if (!grid[0]) snprintf(grid, sizeof grid, "-");
   const char *cells[4] = {r->id, cmd, grid, status};
   static const char *const open[4] = {"<tr><td>", "</td><td><code>", "</code></td><td>", "</td><td>"};
   for (int k = 0; k < 4; k++) {
