@@ -49,11 +49,11 @@ for scheme in imex-euler etdrk4 adaptive; do
   "$AFSIM" run $SMALL --set time.scheme=$scheme --set time.dt=$dt -o "$TMP/s_$scheme.h5"
   check "[ $? -eq 0 ] && [ \"\$(attr '$TMP/s_$scheme.h5' status)\" = complete ]" "($scheme)"
   "$AFSIM" run $SMALL --set time.scheme=$scheme --set time.dt=$dt --set fftw.threads=2 -o "$TMP/t_$scheme.h5"
-  check "h5diff -d 1e-12 '$TMP/s_$scheme.h5' '$TMP/t_$scheme.h5' /A /A >/dev/null" "($scheme: 2 threads differ)"
+  check "h5same '$TMP/s_$scheme.h5' '$TMP/t_$scheme.h5' /A -d 1e-12" "($scheme: 2 threads differ)"
 done
 # the schemes agree on the solution (loosely: imex-euler is first order)
-check "h5diff -d 1e-6 '$TMP/s_etdrk4.h5' '$TMP/s_adaptive.h5' /A /A >/dev/null" "(etdrk4 vs adaptive)"
-check "h5diff -d 1e-2 '$TMP/s_imex-euler.h5' '$TMP/s_adaptive.h5' /A /A >/dev/null" "(imex-euler vs adaptive)"
+check "h5same '$TMP/s_etdrk4.h5' '$TMP/s_adaptive.h5' /A -d 1e-6" "(etdrk4 vs adaptive)"
+check "h5same '$TMP/s_imex-euler.h5' '$TMP/s_adaptive.h5' /A -d 1e-2" "(imex-euler vs adaptive)"
 
 # --- blow-up: exit 1, the message names (x, y), the file keeps finite samples ---
 "$AFSIM" run --set domain.dim=2 --set domain.Nx=32 --set domain.Ny=32 --set model.Pe=120 --set init.amp=0.3 \
@@ -93,7 +93,7 @@ if have_mpi "the distributed 2D runs (mpirun -np 2 against one process, resume, 
       >"$TMP/mpi.out" 2>&1
     check "[ $? -eq 0 ] && [ \"\$(attr '$TMP/mpi_$scheme.h5' status)\" = complete ]" "(mpi $scheme: $(cat "$TMP/mpi.out"))"
     for d in /t /A /I; do
-      check "h5diff -d 1e-12 '$TMP/ser_$scheme.h5' '$TMP/mpi_$scheme.h5' $d $d >/dev/null" "(mpi $scheme differs in $d)"
+      check "h5same '$TMP/ser_$scheme.h5' '$TMP/mpi_$scheme.h5' $d -d 1e-12" "(mpi $scheme differs in $d)"
     done
     check "[ \"\$(attr '$TMP/ser_$scheme.h5' steps)\" = \"\$(attr '$TMP/mpi_$scheme.h5' steps)\" ]" "(mpi $scheme steps)"
   done
@@ -101,7 +101,7 @@ if have_mpi "the distributed 2D runs (mpirun -np 2 against one process, resume, 
   $MPIRUN "$AFSIM" run $PAR --set time.scheme=etdrk4 --set time.dt=1e-2 --set time.T=1 -o "$TMP/mpi_part.h5" \
     >/dev/null 2>&1
   $MPIRUN "$AFSIM" run --resume "$TMP/mpi_part.h5" --set time.T=2 --quiet >/dev/null 2>&1
-  check "[ $? -eq 0 ] && h5diff -d 1e-12 '$TMP/ser_etdrk4.h5' '$TMP/mpi_part.h5' /A /A >/dev/null" "(mpi resume)"
+  check "[ $? -eq 0 ] && h5same '$TMP/ser_etdrk4.h5' '$TMP/mpi_part.h5' /A -d 1e-12" "(mpi resume)"
   # blow-up on process 1's slab: every process stops, process 0 reports the point
   BLOW="--set domain.dim=2 --set domain.Nx=32 --set domain.Ny=32 --set model.Pe=120 --set init.amp=0.3 \
         --set init.y0=4.2 --set time.scheme=imex-euler --set time.dt=0.01 --set time.T=50 --quiet --set domain.refine=off"
@@ -109,7 +109,7 @@ if have_mpi "the distributed 2D runs (mpirun -np 2 against one process, resume, 
   $MPIRUN "$AFSIM" run $BLOW -o "$TMP/bmpi.h5" >"$TMP/err_mpi" 2>&1
   check "[ $? -ne 0 ] && grep -q \"\$(grep -o '(x, y) = ([0-9., ]*)' '$TMP/err_ser')\" '$TMP/err_mpi'" \
     "(mpi blow-up: $(cat "$TMP/err_mpi"))"
-  check "attr '$TMP/bmpi.h5' status | grep -q '^failed' && h5diff '$TMP/bser.h5' '$TMP/bmpi.h5' /t /t >/dev/null"
+  check "attr '$TMP/bmpi.h5' status | grep -q '^failed' && h5same '$TMP/bser.h5' '$TMP/bmpi.h5' /t"
   # 1D cannot be distributed: exit 2, no file
   $MPIRUN "$AFSIM" run --set domain.N=64 --set time.T=1 -o "$TMP/mpi1d.h5" >"$TMP/err" 2>&1
   check "[ $? -ne 0 ] && grep -q 'domain.dim = 2' '$TMP/err' && [ ! -e '$TMP/mpi1d.h5' ]" "($(cat "$TMP/err"))"

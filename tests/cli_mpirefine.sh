@@ -17,7 +17,7 @@ if ! have_mpi "cli_mpirefine, every check (refinement of distributed 2D runs)"; 
   exit 1
 fi
 # same FILE1 FILE2 [h5diff options] DATASET DATASET: h5diff finds no difference
-same() { local a=$1 b=$2; shift 2; h5diff "${@:1:$#-2}" "$a" "$b" "${@: -2}" >/dev/null 2>&1; }
+same() { local a=$1 b=$2; shift 2; h5same "$a" "$b" "${@: -1}" "${@:1:$#-2}" 2>/dev/null; }
 
 # --- etdrk4 on a box long in y, 16 x 16: Nx -> 32 for the initial data, then Ny -> 32
 # (t = 0.34) and -> 64 (t = 0.84) during the run. Distributed, stopped at T = 0.5 (one

@@ -56,7 +56,7 @@ check "[ $? -eq 2 ] && [ ! -e '$TMP/c3.h5' ]" "(init.time with no sample)"
 
 # --- determinism: the same configuration gives identical datasets ---
 "$AFSIM" run $SMALL -o "$TMP/b.h5"
-check "h5diff '$TMP/a.h5' '$TMP/b.h5' /A /A >/dev/null && h5diff '$TMP/a.h5' '$TMP/b.h5' /I /I >/dev/null && h5diff '$TMP/a.h5' '$TMP/b.h5' /t /t >/dev/null"
+check "h5same '$TMP/a.h5' '$TMP/b.h5' /A && h5same '$TMP/a.h5' '$TMP/b.h5' /I && h5same '$TMP/a.h5' '$TMP/b.h5' /t"
 
 # --- resume equals one uninterrupted run, bit for bit, for fixed-step schemes ---
 for scheme in imex-euler etdrk4; do

@@ -64,14 +64,14 @@ check "h5dump -a command '$TMP/s1.h5' | grep -q 'sweep'"
 "$AFSIM" sweep $SIX --jobs 2 -o "$TMP/s2.h5" --csv "$TMP/s2.csv" --json > "$TMP/s2.json"
 check "[ $? -eq 0 ] && [ \"\$(json '$TMP/s2.json' jobs)\" = 2 ]" "(2 jobs)"
 check "[ \"\$(table '$TMP/s1.csv')\" = \"\$(table '$TMP/s2.csv')\" ]" "(2 jobs give another table)"
-check "h5diff '$TMP/s1.h5' '$TMP/s2.h5' /runs/message /runs/message >/dev/null" "(messages differ)"
+check "h5same '$TMP/s1.h5' '$TMP/s2.h5' /runs/message" "(messages differ)"
 
 if have_mpi "the sweep under mpirun -np 2 (the same table; bad input refused)"; then
   $MPIRUN "$AFSIM" sweep $SIX -o "$TMP/m.h5" --csv "$TMP/m.csv" --json > "$TMP/m.json" 2>"$TMP/m.err"
   check "[ $? -eq 0 ] && [ \"\$(json '$TMP/m.json' ranks)\" = 2 ]" "(mpirun -np 2: $(cat "$TMP/m.err"))"
   check "[ \$(grep -c runs_total '$TMP/m.json') -eq 1 ]" "(only rank 0 reports)"
   check "[ \"\$(table '$TMP/s1.csv')\" = \"\$(table '$TMP/m.csv')\" ]" "(mpirun -np 2 gives another table)"
-  check "h5diff '$TMP/s1.h5' '$TMP/m.h5' /points/columns /points/columns >/dev/null"
+  check "h5same '$TMP/s1.h5' '$TMP/m.h5' /points/columns"
   # bad input under MPI: exit 2, nothing written
   $MPIRUN "$AFSIM" sweep $TINY --vary Pe= -o "$TMP/mb.h5" >/dev/null 2>&1
   check "[ $? -ne 0 ] && [ ! -e '$TMP/mb.h5.journal' ]" "(bad spec under mpirun)"

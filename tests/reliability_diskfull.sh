@@ -107,12 +107,12 @@ for left in 0 32 256 512 768; do
   s=$(attr "$FS/res.h5" status)
   check '[ "$s" = complete ] || [[ "$s" == "failed: disk full"* ]]' "resume, $left kB left: status '$s'"
   check 'consistent "$FS/res.h5" 401' "resume, $left kB left: inconsistent or lost samples"
-  check 'h5diff -q -d 0 "$FS/res.h5" "$TMP/half.h5" /x /x' "resume, $left kB left: grid changed"
+  check 'h5same "$FS/res.h5" "$TMP/half.h5" /x -q -d 0' "resume, $left kB left: grid changed"
   # freed of the filler, the resume completes it exactly
   rm -f "$FS/filler"
   "$AFSIM" "${RUN[@]}" --set time.T=40 --resume "$FS/res.h5" 2>"$TMP/err"
   check '[ $? -eq 0 ] && [ "$(attr "$FS/res.h5" status)" = complete ]' "resume, $left kB left, then freed ($(tail -c 300 "$TMP/err"))"
-  check 'h5diff -q "$FS/res.h5" "$TMP/straight.h5" /A /A && h5diff -q "$FS/res.h5" "$TMP/straight.h5" /t /t' \
+  check 'h5same "$FS/res.h5" "$TMP/straight.h5" /A -q && h5same "$FS/res.h5" "$TMP/straight.h5" /t -q' \
     "resume, $left kB left, then freed: samples differ from an uninterrupted run"
 done
 
