@@ -19,7 +19,48 @@ static void judge_named(const char *id, const paper_values *v, paper_claim_resul
     if (strcmp(paper_claims[i].info.id, id) == 0) paper_claims[i].judge(v, r);
 }
 
-int main(void) {
+/* The configuration of simulation or sweep rd equals that of its examples/ file (the runs.c
+ * table says "the same parameters"), key by key after finalizing, but for where the output
+ * goes and the spacing of lists; *compared counts the runs compared. (A Galerkin run's
+ * example is one of its figure's parameter points.) */
+static void same_as_example(const paper_run_def *rd, const char *srcdir, int *compared) {
+  if (!rd->example || !rd->example[0] || !srcdir || rd->kind == PAPER_GALERKIN) return;
+  char path[1024];
+  snprintf(path, sizeof path, "%s/examples/%s", srcdir, rd->example);
+  afsim_config ex, run;
+  afsim_error err;
+  afsim_config_defaults(&ex);
+  CHECK_MSG(afsim_config_load_file(&ex, path, &err) == AFSIM_OK && afsim_config_finalize(&ex, &err) == AFSIM_OK,
+            "%s: %s", path, err.msg);
+  CHECK(paper_run_config(rd, 0, &run, &err) == AFSIM_OK && afsim_config_finalize(&run, &err) == AFSIM_OK);
+  char *a = afsim_config_to_ini(&ex), *b = afsim_config_to_ini(&run);
+  CHECK(a && b);
+  if (!a || !b) {
+    free(a);
+    free(b);
+    return;
+  }
+  (*compared)++;
+  /* line by line: "key = value", blanks removed; output.file and output.png name files */
+  char *sa = NULL, *sb = NULL;
+  for (char *la = strtok_r(a, "\n", &sa), *lb = strtok_r(b, "\n", &sb); la || lb;
+       la = strtok_r(NULL, "\n", &sa), lb = strtok_r(NULL, "\n", &sb)) {
+    char na[512] = "", nb[512] = "";
+    size_t ka = 0, kb = 0;
+    for (const char *c = la ? la : ""; *c && ka < sizeof na - 1; c++)
+      if (*c != ' ') na[ka++] = *c;
+    for (const char *c = lb ? lb : ""; *c && kb < sizeof nb - 1; c++)
+      if (*c != ' ') nb[kb++] = *c;
+    na[ka] = nb[kb] = 0;
+    if (strncmp(na, "file=", 5) == 0 || strncmp(na, "png=", 4) == 0) continue;
+    CHECK_MSG(strcmp(na, nb) == 0, "run %s against examples/%s: '%s' there, '%s' in the run", rd->id, rd->example, na,
+              nb);
+  }
+  free(a);
+  free(b);
+}
+
+int main(int argc, char **argv) {
   /* figures: the order of the figure environments of from-order-to-chimeras.tex */
   static const char *const labels[] = {"Pe_R", "Pe_beta", "dispersion", "attractors", "pe_increasing", "2regime",
                                        "3_regime_chimera", "robust_chimera", "incoherence", "merge", "2d_pulsatory",
@@ -98,9 +139,12 @@ int main(void) {
   CHECK(isinf(paper_val(&back, "inf")) && isnan(paper_val(&back, "missing")));
   remove(path);
 
-  /* every run builds a valid configuration, full and quick, and quick is cheaper */
+  /* every run builds a valid configuration, full and quick, and quick is cheaper; a run
+   * with an examples/ file has its configuration */
+  int compared = 0;
   for (size_t i = 0; i < paper_nruns; i++) {
     const paper_run_def *rd = &paper_runs[i];
+    same_as_example(rd, argc > 1 ? argv[1] : NULL, &compared);
     afsim_config full, quick;
     CHECK_MSG(paper_run_config(rd, 0, &full, &err) == AFSIM_OK, "run %s: %s", rd->id, err.msg);
     CHECK_MSG(paper_run_config(rd, 1, &quick, &err) == AFSIM_OK, "run %s (quick): %s", rd->id, err.msg);
@@ -124,5 +168,6 @@ int main(void) {
   paper_values_free(&v);
   paper_values_free(&w);
   paper_values_free(&back);
+  CHECK_MSG(argc < 2 || compared >= 20, "%d runs compared with their examples/ file", compared);
   return TEST_SUMMARY();
 }
