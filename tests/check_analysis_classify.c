@@ -18,22 +18,6 @@
 #include "afsim/run.h"
 #include "testutil.h"
 
-typedef struct collector {
-  double tmin;
-  size_t nt, cap;
-  double *kymo;
-} collector;
-
-static afsim_status collect(void *ctx, double t, const double *A, const double *Iv, size_t np, afsim_error *err) {
-  (void)Iv;
-  (void)err;
-  collector *c = ctx;
-  if (t < c->tmin - 1e-9 || c->nt >= c->cap) return AFSIM_OK;
-  memcpy(c->kymo + c->nt * np, A, np * sizeof(double));
-  c->nt++;
-  return AFSIM_OK;
-}
-
 /* Run one case and classify its window; returns the class (-1 on failure). */
 static int run_case(const char *name, const char *sets, double tmin, int lyapunov, double *lambda) {
   afsim_config cfg;
@@ -48,9 +32,9 @@ static int run_case(const char *name, const char *sets, double tmin, int lyapuno
     }
   if (afsim_config_finalize(&cfg, &err) != AFSIM_OK) return -1;
   size_t np = (size_t)cfg.domain.N;
-  collector c = {.tmin = tmin, .cap = (size_t)((cfg.time.T - tmin) / cfg.output.every) + 2};
+  test_collector c = {.tmin = tmin, .cap = (size_t)((cfg.time.T - tmin) / cfg.output.every) + 2};
   c.kymo = malloc(c.cap * np * sizeof(double));
-  afsim_run_opts ro = {.no_file = 1, .png = "", .on_sample = collect, .sample_ctx = &c, .lyapunov = lyapunov,
+  afsim_run_opts ro = {.no_file = 1, .png = "", .on_sample = test_collect, .sample_ctx = &c, .lyapunov = lyapunov,
                        .lyapunov_transient = tmin / 2};
   afsim_run_result res;
   afsim_status rc = afsim_simulate(&cfg, &ro, &res, &err);
