@@ -81,7 +81,7 @@ typedef struct run_ctx {
   int *rec_nx, *rec_ny;
   int n_refine, n_coarsen, nx_used, ny_used, nmax_stop;
   double watch_tail_max, watch_A_min, watch_I_min, I_min;
-  double *scratch, *ckbuf, *Ao, *Io; /* transfers; zero-filled checkpoint state; output grid */
+  double *scratch, *ckbuf, *Ao, *Io; /* transfers (scratch, ckbuf); output grid */
   int nx_last, ny_last;              /* grid of u_last */
   /* Lyapunov twin */
   double *twin, *twin_mask;

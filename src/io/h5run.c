@@ -690,12 +690,13 @@ static afsim_status refresh_sidecar(afsim_runfile *rf, const char *h5_path, int 
   return st;
 }
 
-/* Write value(s) at index slot of a [2] or [2][len] checkpoint dataset. */
-static herr_t write_slot(hid_t d, int slot, size_t len, hid_t mem_type, const void *buf) {
+/* Write value(s) at index slot of a [2] or [2][len] checkpoint dataset, from column at of
+ * its row (0 for a [2] dataset). */
+static herr_t write_slot_at(hid_t d, int slot, size_t at, size_t len, hid_t mem_type, const void *buf) {
   hid_t fs = H5Dget_space(d);
   if (fs < 0) return -1;
   int rank = H5Sget_simple_extent_ndims(fs);
-  hsize_t start[2] = {(hsize_t)slot, 0}, count[2] = {1, len};
+  hsize_t start[2] = {(hsize_t)slot, at}, count[2] = {1, len};
   hsize_t n = rank == 2 ? len : 1;
   hid_t ms = H5Screate_simple(1, &n, NULL);
   herr_t rc = ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) : -1;
@@ -703,6 +704,10 @@ static herr_t write_slot(hid_t d, int slot, size_t len, hid_t mem_type, const vo
   if (ms >= 0) H5Sclose(ms);
   H5Sclose(fs);
   return rc;
+}
+
+static herr_t write_slot(hid_t d, int slot, size_t len, hid_t mem_type, const void *buf) {
+  return write_slot_at(d, slot, 0, len, mem_type, buf);
 }
 
 /* The first `used` values of slot's state, and zeros over what the slot held beyond them
@@ -713,13 +718,7 @@ static herr_t write_state(afsim_runfile *rf, int slot, size_t used, const double
   size_t had = rf->ck_used >= 0 ? rf->slot_used[slot] : rf->state_len;
   if (rc >= 0 && had > used) {
     double *zeros = calloc(had - used, sizeof(double));
-    hid_t fs = zeros ? H5Dget_space(rf->ck_u) : -1;
-    hsize_t start[2] = {(hsize_t)slot, used}, count[2] = {1, had - used}, n = had - used;
-    hid_t ms = fs >= 0 ? H5Screate_simple(1, &n, NULL) : -1;
-    rc = ms >= 0 ? H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) : -1;
-    if (rc >= 0) rc = H5Dwrite(rf->ck_u, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, zeros);
-    if (ms >= 0) H5Sclose(ms);
-    if (fs >= 0) H5Sclose(fs);
+    rc = zeros ? write_slot_at(rf->ck_u, slot, used, had - used, H5T_NATIVE_DOUBLE, zeros) : -1;
     free(zeros);
   }
   if (rc >= 0) rf->slot_used[slot] = used;
@@ -1443,6 +1442,19 @@ static herr_t hash_member(hid_t g, const char *name, const H5L_info_t *info, voi
   return rc >= 0 ? 0 : -1;
 }
 
+/* /checkpoint/used of file f into used: 1 read, 0 absent (fixed grids, older files), -1
+ * present but not a readable [2]. */
+static int read_used(hid_t f, int64_t used[2]) {
+  if (H5Lexists(f, "checkpoint/used", H5P_DEFAULT) <= 0) return 0;
+  hid_t d = H5Dopen2(f, "checkpoint/used", H5P_DEFAULT);
+  hsize_t dims[H5S_MAX_RANK] = {0};
+  int ok = d >= 0 && dataset_dims(d, dims) == 1 && dims[0] == 2 &&
+           H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, used) >= 0;
+  if (d >= 0) H5Dclose(d);
+  H5Eclear2(H5E_DEFAULT);
+  return ok ? 1 : -1;
+}
+
 /* Checksum of checkpoint slot `slot` of file f as stored now; what names a dataset
  * that could not be read. */
 static afsim_status checkpoint_checksum(hid_t f, int slot, uint64_t *sum, const char *path, afsim_error *err) {
@@ -1450,16 +1462,9 @@ static afsim_status checkpoint_checksum(hid_t f, int slot, uint64_t *sum, const 
   if (g < 0) return h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot open /checkpoint");
   ck_hash c = {.slot = slot, .h = FNV_OFFSET};
   int64_t used[2] = {0, 0};
-  if (H5Lexists(g, "used", H5P_DEFAULT) > 0) {
-    hid_t d = H5Dopen2(g, "used", H5P_DEFAULT);
-    hsize_t dims[H5S_MAX_RANK] = {0};
-    if (d < 0 || dataset_dims(d, dims) != 1 || dims[0] != 2 ||
-        H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, used) < 0 || used[slot] < 0)
-      c.failed = 1, snprintf(c.what, sizeof c.what, "/checkpoint/used");
-    if (d >= 0) H5Dclose(d);
-    c.u_len = used[slot] > 0 ? (hsize_t)used[slot] : 0;
-  }
-  H5Eclear2(H5E_DEFAULT);
+  int have = read_used(f, used);
+  if (have < 0 || used[slot] < 0) c.failed = 1, snprintf(c.what, sizeof c.what, "/checkpoint/used");
+  c.u_len = have > 0 && used[slot] > 0 ? (hsize_t)used[slot] : 0;
   hsize_t idx = 0;
   herr_t rc = c.failed ? -1 : H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, hash_member, &c);
   H5Gclose(g);
@@ -1559,24 +1564,19 @@ static afsim_status check_checkpoint(hid_t f, const char *path, const afsim_conf
   return AFSIM_OK;
 }
 
-/* Read the active checkpoint slot of file f into ck and check it against the file
- * (check_checkpoint; cfg: the file's configuration). ck->u NULL: everything but the
- * state is filled (the checks still run, on a buffer of their own). */
 /* Values of /checkpoint/u slot holds: /checkpoint/used (refining runs), else all len;
  * an unreadable or implausible record counts as all (the checksum then refuses it). */
 static size_t slot_used(hid_t f, int slot, size_t len) {
-  if (H5Lexists(f, "checkpoint/used", H5P_DEFAULT) <= 0) return len;
   int64_t used[2] = {0, 0};
-  hid_t d = H5Dopen2(f, "checkpoint/used", H5P_DEFAULT);
-  hsize_t dims[H5S_MAX_RANK] = {0};
-  int ok = d >= 0 && dataset_dims(d, dims) == 1 && dims[0] == 2 &&
-           H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, used) >= 0;
-  if (d >= 0) H5Dclose(d);
-  H5Eclear2(H5E_DEFAULT);
-  if (ok && used[slot] == 0) return 0; /* never written: fill values (zeros) */
-  return ok && used[slot] > 0 && (uint64_t)used[slot] < len ? (size_t)used[slot] : len;
+  int have = read_used(f, used);
+  if (have == 0) return len;
+  if (have > 0 && used[slot] == 0) return 0; /* never written: fill values (zeros) */
+  return have > 0 && used[slot] > 0 && (uint64_t)used[slot] < len ? (size_t)used[slot] : len;
 }
 
+/* Read the active checkpoint slot of file f into ck and check it against the file
+ * (check_checkpoint; cfg: the file's configuration). ck->u NULL: everything but the
+ * state is filled (the checks still run, on a buffer of their own). */
 static afsim_status read_checkpoint(hid_t f, const char *path, const afsim_config *cfg, afsim_checkpoint *ck,
                                     afsim_error *err) {
   if (H5Lexists(f, "checkpoint", H5P_DEFAULT) <= 0) {
@@ -1625,14 +1625,10 @@ static afsim_status read_checkpoint(hid_t f, const char *path, const afsim_confi
     if (got.used == 0) got.used = len;
     if (st == AFSIM_OK && len > 0) {
       memset(got.u + got.used, 0, (len - got.used) * sizeof(double));
-      hid_t fs = H5Dget_space(u);
       hsize_t start[2] = {(hsize_t)slot, 0}, cnt[2] = {1, got.used}, n = got.used;
-      hid_t ms = H5Screate_simple(1, &n, NULL);
-      if (fs < 0 || ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) < 0 ||
-          H5Dread(u, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, got.u) < 0)
+      int bad_sum;
+      if (read_hyperslab(u, start, NULL, cnt, NULL, 1, &n, got.u, &bad_sum) < 0)
         st = h5u_fail(err, AFSIM_ERR_INPUT, path, "cannot read /checkpoint/u");
-      if (ms >= 0) H5Sclose(ms);
-      if (fs >= 0) H5Sclose(fs);
     }
     if (st == AFSIM_OK) {
       got.t = tv[slot];
@@ -1723,7 +1719,8 @@ afsim_status afsim_runreader_times(afsim_runreader *r, double *t, afsim_error *e
   if (r->nt == 0) return AFSIM_OK;
   hsize_t start = 0, count = (hsize_t)r->nt;
   int bad_sum;
-  if (read_hyperslab(r->t, &start, NULL, &count, NULL, 1, &count, t, &bad_sum) < 0) return read_failed(err, r->path, "t", "the times", bad_sum);
+  if (read_hyperslab(r->t, &start, NULL, &count, NULL, 1, &count, t, &bad_sum) < 0)
+    return read_failed(err, r->path, "t", "the times", bad_sum);
   return AFSIM_OK;
 }
 

@@ -25,7 +25,6 @@
  * 4 digits) or within the spread between two realizations (S and class of a chaotic
  * sweep point), for 3-5 times fewer steps. */
 #define TOL_FIG "time.rtol=1e-4 time.atol=1e-6 "
-#define TOL_SWEEP TOL_FIG
 #define BASE1 "model.R=1 model.alpha=0.1 domain.L=150 init.type=gauss "
 #define BASE2 "domain.dim=2 model.R=1 model.alpha=0.1 model.eps=3 time.scheme=adaptive " TOL_FIG
 #define GAL "model.R=1 model.alpha=0.1 model.stress=linear domain.dealias=2/3 time.rtol=1e-9 time.atol=1e-12 output.every=0.1 "
@@ -112,11 +111,11 @@ const paper_run_def paper_runs[] = {
 #undef GRUN
     /* ---- sweeps: spec = --vary specifications separated by ';' ---- */
     {"s_vs_pe", PAPER_SWEEP,
-     "model.beta=2 model.alpha=0.1 domain.L=150 domain.N=512 time.T=1000 time.scheme=adaptive " TOL_SWEEP
+     "model.beta=2 model.alpha=0.1 domain.L=150 domain.N=512 time.T=1000 time.scheme=adaptive " TOL_FIG
      "init.type=gauss output.every=0.5",
      "time.T=150", "model.R=1,0.25;model.Pe:10:30:21", "model.R=1,0.25;model.Pe:10:30:6", "fig9_sweep.ini", 25},
     {"symbols", PAPER_SWEEP,
-     "model.R=1 model.alpha=0.1 domain.L=150 domain.N=512 time.T=500 time.scheme=adaptive " TOL_SWEEP
+     "model.R=1 model.alpha=0.1 domain.L=150 domain.N=512 time.T=500 time.scheme=adaptive " TOL_FIG
      "init.type=gauss output.every=0.5",
      "time.T=100", "model.beta:0.5:3:6;model.Pe:4:36:9", "model.beta:0.5:3:3;model.Pe:4:36:5", "fig2a_symbols.ini",
      15},
