@@ -117,15 +117,16 @@ static int run_preflight(const run_args *a, const afsim_config *cfg) {
   return CLI_OK;
 }
 
-static void run_json(const afsim_run_result *res, int lyapunov) {
+static void run_json(const afsim_run_result *res, int dim, int lyapunov) {
   json_writer j;
   json_init(&j, stdout);
   json_begin_object(&j);
   json_ks(&j, "status", res->status);
   for (size_t i = 0; i < afsim_run_stat_count(); i++) { /* the one list of run statistics */
     const afsim_run_stat *st = afsim_run_stat_at(i);
-    if (st->integer) json_kl(&j, st->name, (long long)st->get(res));
-    else json_kd(&j, st->name, st->get(res));
+    if (!afsim_run_stat_applies(st, res, dim)) continue;
+    if (st->integer) json_kl(&j, afsim_run_stat_name(st, dim), (long long)st->get(res));
+    else json_kd(&j, afsim_run_stat_name(st, dim), st->get(res));
   }
   json_kl(&j, "samples", res->samples);
   if (lyapunov) json_kd(&j, "lyapunov", res->lyapunov);
@@ -165,7 +166,7 @@ static int run_execute(const run_args *a, const afsim_config *cfg) {
   if (st == AFSIM_OK && res.output[0] && afsim_mpi_rank() == 0) /* 2D: snapshots, section figure, movie frames */
     st = afsim_figures2d_write(res.output, cfg, a->png ? a->png : cfg->output.png, &err);
   cli_progress_end(&ps);
-  if (a->json) run_json(&res, a->lyapunov);
+  if (a->json) run_json(&res, cfg->domain.dim == 2 ? 2 : 1, a->lyapunov);
   if (st == AFSIM_INTERRUPTED) {
     fprintf(stderr, "afsim run: interrupted at t = %g; %s is closed (status interrupted), continue with --resume\n",
             res.stats.t_end, res.output[0] ? res.output : "the file");

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "afsim/preflight.h"
+#include "afsim/run.h"
 #include "afsim/sweep.h"
 #include "cli.h"
 #include "commands.h"
@@ -122,6 +123,8 @@ static void sweep_json(afsim_status st, const afsim_sweep_summary *sum, long see
   json_kl(&j, "runs_executed", (long long)sum->runs_executed);
   json_kl(&j, "runs_complete", (long long)sum->runs_complete);
   json_kl(&j, "runs_failed", (long long)sum->runs_failed);
+  json_kl(&j, "runs_negative_I", (long long)sum->runs_negative_I);
+  json_kd(&j, "I_min", sum->I_min);
   json_kl(&j, "jobs", sum->jobs);
   json_kl(&j, "ranks", sum->ranks);
   json_kd(&j, "wall_s", sum->wall_s);
@@ -183,6 +186,13 @@ static int sweep_execute(const sweep_args *a, afsim_sweep_plan *plan, int use_mp
   if (rank == 0 && !a->quiet && !a->json)
     fprintf(stderr, "afsim sweep: %zu runs (%zu from the journal, %zu executed, %zu failed) in %.3g s -> %s\n",
             sum.runs_total, sum.runs_in_journal, sum.runs_executed, sum.runs_failed, sum.wall_s, a->output);
+  /* a warning even under --quiet: such values are in the table (column I_min), not refused */
+  if (rank == 0 && sum.runs_negative_I > 0)
+    fprintf(stderr,
+            "afsim sweep: warning: %zu complete run(s) have I < -%g in their stored samples (lowest %.3g, run %zu; "
+            "column I_min): the time error of a depleted field (lower time.rtol) or, with domain.refine = off, a grid "
+            "too coarse\n",
+            sum.runs_negative_I, AFSIM_NEGATIVE_TOL, sum.I_min, sum.I_min_run);
   return CLI_OK;
 }
 

@@ -134,5 +134,34 @@ check "[ $? -eq 0 ] && [ -s '$TMP/fig_S.png' ] && [ -s '$TMP/fig_classes.png' ]"
 check "[ \"\$(json '$TMP/f.json' figures)\" = 2 ] && [ \$(ls '$TMP/runs' | grep -c '^run_.*\\.h5$') -eq 8 ]"
 check "h5dump -a model.Pe '$TMP/runs/run_000007.h5' | grep -q 18"
 
+# --- the resolution record in the table: each run's grid and lowest I as its run file has them
+# (to h5dump's 6 digits) ---
+col() { awk -F, -v k="$2" -v r="$3" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i } NR == r + 2 { print $c[k] }' "$1"; }
+"$AFSIM" sweep --set domain.L=40 --set domain.N=64 --set time.T=20 --set output.every=0.5 --set time.rtol=1e-4 \
+  --set time.atol=1e-6 --vary Pe=12,24 --jobs 1 --quiet -o "$TMP/r.h5" --csv "$TMP/r.csv" --keep-runs "$TMP/rruns" \
+  --json > "$TMP/r.json" 2> "$TMP/r.err"
+check "[ $? -eq 0 ]" "(refining sweep: $(cat "$TMP/r.err"))"
+check "head -1 '$TMP/r.csv' | grep -q ',tail_fraction_max,I_min,N_used_max,Ny_used_max,refinements,coarsenings,solver_tail_max,solver_A_min,solver_I_min,'"
+for r in 0 1; do
+  f="$TMP/rruns/run_00000$r.h5"
+  for k in N_used_max refinements I_min solver_I_min; do
+    check "awk -v a=\"\$(col '$TMP/r.csv' $k $r)\" -v b=\"\$(attr '$f' $k)\" 'BEGIN { exit !(a != \"\" && a != \"nan\" && (a - b) ^ 2 <= (1e-5 * a) ^ 2) }'" \
+      "(run $r: $k in the table $(col "$TMP/r.csv" $k $r), in its file $(attr "$f" $k))"
+  done
+  check "[ \"\$(col '$TMP/r.csv' Ny_used_max $r)\" = nan ]" "(1D: no Ny)"
+done
+check "[ \"\$(col '$TMP/r.csv' N_used_max 1)\" -gt 64 ]" "(Pe = 24 refines: N $(col "$TMP/r.csv" N_used_max 1))"
+# a fixed grid has no resolution record (NAN), but its lowest I
+"$AFSIM" sweep --set domain.L=40 --set domain.N=128 --set domain.refine=off --set time.T=40 --set output.every=0.5 \
+  --vary Pe=12,24 --jobs 1 --quiet -o "$TMP/n.h5" --csv "$TMP/n.csv" --json > "$TMP/n.json" 2> "$TMP/n.err"
+check "[ $? -eq 0 ] && [ \"\$(col '$TMP/n.csv' N_used_max 0)\" = nan ] && [ \"\$(col '$TMP/n.csv' refinements 1)\" = nan ]"
+# Pe = 24 on N = 128 (refine off) goes negative: counted, warned about even under --quiet, run and value named
+check "[ \"\$(json '$TMP/n.json' runs_negative_I)\" = 1 ] && [ \"\$(json '$TMP/n.json' runs_failed)\" = 0 ]" "($(cat "$TMP/n.json"))"
+check "awk -v a=\"\$(json '$TMP/n.json' I_min)\" -v b=\"\$(col '$TMP/n.csv' I_min 1)\" 'BEGIN { exit !(a == b && a < -1e-6) }'"
+check "grep -q 'warning: 1 complete run(s) have I < -1e-06 in their stored samples (lowest .*, run 1; column I_min)' '$TMP/n.err'" \
+  "($(cat "$TMP/n.err"))"
+check "[ \"\$(json '$TMP/r.json' runs_negative_I)\" = 0 ] || grep -q warning '$TMP/r.err'"
+check "[ \"\$(json '$TMP/s1.json' runs_negative_I)\" = 0 ] && ! grep -q 'I < ' '$TMP/err'"
+
 echo "cli_sweep: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

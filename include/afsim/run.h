@@ -40,6 +40,11 @@ typedef struct afsim_run_opts {
 
 #define AFSIM_STATUS_LEN (AFSIM_MSG_LEN + 256)
 
+/* A or I below -AFSIM_NEGATIVE_TOL is negative beyond round-off (the equations keep both
+ * >= 0): refinement treats it as unresolved where a finer grid can cure it, and sweeps count
+ * the complete runs whose stored samples go below it (docs/numerics.md). */
+#define AFSIM_NEGATIVE_TOL 1e-6
+
 typedef struct afsim_run_result {
   afsim_stats stats;
   char status[AFSIM_STATUS_LEN]; /* "complete", "interrupted", "failed: ..." */

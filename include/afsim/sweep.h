@@ -138,6 +138,8 @@ typedef struct afsim_sweep_plan {
   char columns[AFSIM_SWEEP_MAX_COLS][AFSIM_SWEEP_NAME_LEN];
   int col_seed, col_status, col_wall, col_cpu, col_class; /* positions (col_class -1 without classify) */
   int col_first_stat;              /* first column aggregated over seeds (wall_s) */
+  int stat_dim;                    /* the run statistics' columns have this dimension's names
+                                    * (afsim_run_stat_name; 1 when domain.dim is varied) */
   unsigned long long fingerprint;  /* hash of everything that decides the table's values */
 } afsim_sweep_plan;
 
@@ -296,6 +298,12 @@ typedef struct afsim_sweep_summary {
   size_t runs_executed;      /* recorded by this invocation (all ranks) */
   size_t runs_failed;        /* recorded as not complete, over the whole sweep */
   size_t runs_complete;
+  /* complete runs whose stored samples have I < -AFSIM_NEGATIVE_TOL (the time error of a
+   * depleted field; lower time.rtol), the smallest I of any complete run and that run's
+   * index (I_min NAN and I_min_run 0 when no run is complete) */
+  size_t runs_negative_I;
+  double I_min;
+  size_t I_min_run;
   int jobs, ranks, rank;
   double wall_s;             /* this invocation */
   double run_wall_s;         /* sum of the wall times of the runs recorded by this invocation */

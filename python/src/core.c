@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "afsim/run_stats.h"
 #include "afsim/figures2d.h"
 #include "afsim/io.h"
 #include "afsim/pde.h"
@@ -372,25 +373,14 @@ static PyObject *memory_attrs(const afsim_config *cfg, const afsim_run_result *r
   if (!rc) rc = afpy_set(d, "config", PyUnicode_FromString(ini));
   free(ini);
   if (!rc) rc = afpy_set(d, "status", PyUnicode_FromString(res->status));
-  const struct { const char *name; double v; } nums[] = {
-      {"steps", (double)res->stats.steps}, {"rejected", (double)res->stats.rejected},
-      {"rhs_evals", (double)res->stats.rhs_evals}, {"wall_s", res->stats.wall_s}, {"t_end", res->stats.t_end},
-      {"A_min", res->A_min}, {"A_max", res->A_max}, {"I_mass_drift", res->I_mass_drift},
-      {"tail_fraction_max", res->tail_fraction_max}, {"lyapunov", res->lyapunov}};
-  for (size_t i = 0; i < sizeof nums / sizeof nums[0] && !rc; i++)
-    if (strcmp(nums[i].name, "lyapunov") || lyapunov) rc = afpy_set(d, nums[i].name, PyFloat_FromDouble(nums[i].v));
-  if (!rc) rc = afpy_set(d, "I_min", PyFloat_FromDouble(res->I_min));
-  if (res->refined) {
-    /* the resolution summary a refining run's file carries (docs/numerics.md) */
-    int two = cfg->domain.dim == 2;
-    const struct { const char *name; double v; } grid[] = {
-        {two ? "Nx_used_max" : "N_used_max", res->n_used_max[0]}, {"Ny_used_max", res->n_used_max[1]},
-        {"refinements", (double)res->refinements}, {"coarsenings", (double)res->coarsenings},
-        {"solver_tail_max", res->solver_tail_max}, {"solver_A_min", res->solver_A_min},
-        {"solver_I_min", res->solver_I_min}};
-    for (size_t i = 0; i < sizeof grid / sizeof grid[0] && !rc; i++)
-      if (i != 1 || two) rc = afpy_set(d, grid[i].name, PyFloat_FromDouble(grid[i].v));
+  /* the one list of run statistics (afsim/run_stats.h), as a run file has them */
+  int dim = cfg->domain.dim == 2 ? 2 : 1;
+  for (size_t i = 0; i < afsim_run_stat_count() && !rc; i++) {
+    const afsim_run_stat *st = afsim_run_stat_at(i);
+    if (afsim_run_stat_applies(st, res, dim))
+      rc = afpy_set(d, afsim_run_stat_name(st, dim), PyFloat_FromDouble(st->get(res)));
   }
+  if (!rc && lyapunov) rc = afpy_set(d, "lyapunov", PyFloat_FromDouble(res->lyapunov));
   if (rc) {
     Py_DECREF(d);
     return NULL;

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "afsim/run_stats.h"
 #include "afsim/analysis.h"
 #include "afsim/galerkin.h"
 #include "afsim/io.h"
@@ -452,11 +453,12 @@ PyObject *afpy_write_run(PyObject *self, PyObject *args) {
   const double *tv = PyArray_DATA(t), *Av = PyArray_DATA(A), *Iv = PyArray_DATA(Ia);
   for (size_t i = 0; st == AFSIM_OK && i < nt; i++) st = afsim_runfile_append(rf, tv[i], Av + i * np, Iv + i * np, &err);
   /* the numeric statistics of the run (the configuration keys are written by create) */
-  static const char *const stats[] = {"steps", "rejected", "rhs_evals", "wall_s", "t_end", "A_min", "A_max",
-                                      "I_mass_drift", "tail_fraction_max", "lyapunov"};
-  for (size_t k = 0; st == AFSIM_OK && k < sizeof stats / sizeof *stats; k++) {
-    PyObject *v = PyDict_GetItemString(attrs, stats[k]);
-    if (v && PyFloat_Check(v)) st = afsim_runfile_set_attr_double(rf, stats[k], PyFloat_AsDouble(v), &err);
+  /* (the one list, afsim/run_stats.h, under the names of this run's dimension; then lyapunov) */
+  int dim = cfg->domain.dim == 2 ? 2 : 1;
+  for (size_t k = 0; st == AFSIM_OK && k <= afsim_run_stat_count(); k++) {
+    const char *name = k < afsim_run_stat_count() ? afsim_run_stat_name(afsim_run_stat_at(k), dim) : "lyapunov";
+    PyObject *v = PyDict_GetItemString(attrs, name);
+    if (v && PyFloat_Check(v)) st = afsim_runfile_set_attr_double(rf, name, PyFloat_AsDouble(v), &err);
   }
   PyObject *status = PyDict_GetItemString(attrs, "status");
   const char *status_text = status && PyUnicode_Check(status) ? PyUnicode_AsUTF8(status) : "complete";

@@ -28,7 +28,7 @@
  * for COARSEN_HOLD time units and COARSEN_STEPS accepted steps (the hold doubles after a
  * coarsening that had to be undone); fixed-step schemes check positivity every
  * FIXED_CHECK_EVERY steps and at every sample (adaptive Dormand-Prince: every step, free). */
-#define REFINE_NEG_TOL 1e-6
+#define REFINE_NEG_TOL AFSIM_NEGATIVE_TOL
 #define COARSEN_FACTOR 1e-2
 #define COARSEN_HOLD 20.0
 #define COARSEN_STEPS 20
@@ -790,21 +790,15 @@ static afsim_status close_file(run_ctx *c, const char *status, afsim_error *err)
   afsim_runfile *rf = c->rf;
   afsim_run_result *res = c->res;
   afsim_error e;
-  for (size_t i = 0; i < afsim_run_stat_count(); i++) /* the one list: afsim/run_stats.h */
-    afsim_runfile_set_attr_double(rf, afsim_run_stat_at(i)->name, afsim_run_stat_at(i)->get(res), &e);
-  if (c->opts->lyapunov) afsim_runfile_set_attr_double(rf, "lyapunov", res->lyapunov, &e);
-  afsim_runfile_set_attr_double(rf, "I_min", res->I_min, &e);
-  if (res->refined) {
-    /* the resolution record: what the solver's grids were and saw (docs/io.md) */
-    afsim_runfile_set_resolution(rf, c->rec_n, c->rec_t, c->rec_nx, c->rec_ny, &e);
-    afsim_runfile_set_attr_double(rf, c->dim == 2 ? "Nx_used_max" : "N_used_max", res->n_used_max[0], &e);
-    if (c->dim == 2) afsim_runfile_set_attr_double(rf, "Ny_used_max", res->n_used_max[1], &e);
-    afsim_runfile_set_attr_double(rf, "refinements", (double)res->refinements, &e);
-    afsim_runfile_set_attr_double(rf, "coarsenings", (double)res->coarsenings, &e);
-    afsim_runfile_set_attr_double(rf, "solver_tail_max", res->solver_tail_max, &e);
-    afsim_runfile_set_attr_double(rf, "solver_A_min", res->solver_A_min, &e);
-    afsim_runfile_set_attr_double(rf, "solver_I_min", res->solver_I_min, &e);
+  /* the one list (afsim/run_stats.h), the summary of the resolution record included */
+  for (size_t i = 0; i < afsim_run_stat_count(); i++) {
+    const afsim_run_stat *st = afsim_run_stat_at(i);
+    if (afsim_run_stat_applies(st, res, c->dim))
+      afsim_runfile_set_attr_double(rf, afsim_run_stat_name(st, c->dim), st->get(res), &e);
   }
+  if (c->opts->lyapunov) afsim_runfile_set_attr_double(rf, "lyapunov", res->lyapunov, &e);
+  /* the resolution record: what the solver's grids were (docs/io.md) */
+  if (res->refined) afsim_runfile_set_resolution(rf, c->rec_n, c->rec_t, c->rec_nx, c->rec_ny, &e);
   /* a resumed run may have a new T: keep the stored configuration truthful */
   afsim_runfile_set_attr_double(rf, "time.T", c->cfg->time.T, &e);
   char *ini = afsim_config_to_ini(c->cfg);

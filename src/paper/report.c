@@ -211,9 +211,10 @@ static void html_timing(FILE *f, const paper_report_data *d, const afsim_paper_s
 /* The grid the solver needed, from a run's meta values. */
 static void run_grid(const paper_run_def *r, const paper_values *m, char *grid, size_t len) {
   if (r->kind != PAPER_SIM) return;
-  double nmax = paper_val(m, "N_used_max"), tail = paper_val(m, "tail_fraction_max");
-  if (isfinite(nmax) && isfinite(paper_val(m, "Nx")))
-    snprintf(grid, len, "solver grid up to %g x %g (refine = auto, %g refinements); tail %.2g", nmax,
+  double nmax = paper_val(m, "N_used_max"), nxmax = paper_val(m, "Nx_used_max"),
+         tail = paper_val(m, "tail_fraction_max");
+  if (isfinite(nxmax))
+    snprintf(grid, len, "solver grid up to %g x %g (refine = auto, %g refinements); tail %.2g", nxmax,
              paper_val(m, "Ny_used_max"), paper_val(m, "refinements"), paper_val(m, "solver_tail_max"));
   else if (isfinite(nmax))
     snprintf(grid, len, "solver grid up to N = %g (refine = auto, %g refinements); tail %.2g", nmax,

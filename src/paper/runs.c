@@ -14,6 +14,7 @@
 #include "afsim/io.h"
 #include "afsim/run.h"
 #include "afsim/sweep.h"
+#include "afsim/run_stats.h"
 #include "paper_internal.h"
 
 /* 1D runs: L = 150, R = 1, alpha = 0.1, a Gaussian bump at the centre (defaults). Costs are
@@ -326,19 +327,13 @@ static afsim_status exec_sim(const paper_run_def *r, int quick, const char *base
   st = afsim_simulate(&cfg, &ro, &res, &c.e);
   paper_values vs = {0};
   if ((st = job_call_outcome(&c, st, st == AFSIM_OK ? 0 : 1, &vs, err)) != AFSIM_OK) return st;
-  paper_values_put(&vs, "A_min", res.A_min, NULL);
-  paper_values_put(&vs, "A_max", res.A_max, NULL);
-  paper_values_put(&vs, "tail_fraction_max", res.tail_fraction_max, NULL);
-  paper_values_put(&vs, "t_end", res.stats.t_end, NULL);
-  paper_values_put(&vs, "steps", (double)res.stats.steps, NULL);
-  /* the resolution summary of adaptive refinement (domain.refine = auto): the grids the
-   * solver needed, as the run file's attributes of the same names */
-  if (res.refined) {
-    paper_values_put(&vs, "N_used_max", res.n_used_max[0], NULL);
-    paper_values_put(&vs, "Ny_used_max", res.n_used_max[1], NULL);
-    paper_values_put(&vs, "refinements", (double)res.refinements, NULL);
-    paper_values_put(&vs, "solver_tail_max", res.solver_tail_max, NULL);
-    paper_values_put(&vs, "solver_I_min", res.solver_I_min, NULL);
+  /* the run statistics with the resolution summary of adaptive refinement (domain.refine =
+   * auto: the grids the solver needed), as the run file's attributes of the same names */
+  int dim = cfg.domain.dim == 2 ? 2 : 1;
+  for (size_t i = 0; i < afsim_run_stat_count(); i++) {
+    const afsim_run_stat *rs = afsim_run_stat_at(i);
+    if (!rs->wall && afsim_run_stat_applies(rs, &res, dim))
+      paper_values_put(&vs, afsim_run_stat_name(rs, dim), rs->get(&res), NULL);
   }
   if (cfg.domain.dim == 2) {
     paper_values_put(&vs, "Nx", cfg.domain.Nx, NULL);
@@ -477,11 +472,16 @@ char *paper_run_key_text(const paper_run_def *r, size_t index, int quick, afsim_
   if (paper_run_config(r, quick, &cfg, err) != AFSIM_OK) return NULL;
   ini = afsim_config_to_ini(&cfg);
   if (!ini) return NULL;
-  size_t len = strlen(ini) + 512;
+  /* the names of the values a simulation's meta keeps (the run statistics): a cached run from
+   * a binary that kept other values is not reused */
+  char stats[1024] = "";
+  for (size_t i = 0, used = 0; i < afsim_run_stat_count() && used < sizeof stats; i++)
+    used += (size_t)snprintf(stats + used, sizeof stats - used, " %s", afsim_run_stat_at(i)->name);
+  size_t len = strlen(ini) + strlen(stats) + 512;
   char *out = malloc(len);
   if (out)
-    snprintf(out, len, "afsim %s kind %d spec %s index %zu\n%s", afsim_version(), (int)r->kind,
-             spec_of(r, quick) ? spec_of(r, quick) : "", index, ini);
+    snprintf(out, len, "afsim %s kind %d spec %s index %zu values%s\n%s", afsim_version(), (int)r->kind,
+             spec_of(r, quick) ? spec_of(r, quick) : "", index, stats, ini);
   free(ini);
   return out;
 }

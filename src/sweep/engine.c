@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "afsim/fs.h"
+#include "afsim/run.h"
 #include "afsim/sweep.h"
 
 enum { TAG_TO_ROOT = 7101, TAG_ASSIGN = 7102, TAG_STOP = 7103, TAG_FINAL = 7104 };
@@ -528,6 +529,26 @@ static afsim_status run_rank(engine *e, root_state *r, const mpi_ctx *m, double 
   return st;
 }
 
+/* The complete runs recorded so far whose stored samples have I < -AFSIM_NEGATIVE_TOL. */
+static void negative_runs(const root_state *r, afsim_sweep_summary *sum) {
+  const afsim_sweep_plan *plan = r->plan;
+  int col = afsim_sweep_column(plan, "I_min");
+  sum->runs_negative_I = 0;
+  sum->I_min = NAN;
+  sum->I_min_run = 0;
+  if (col < 0) return;
+  for (size_t run = 0; run < plan->nruns; run++) {
+    const double *row = r->table + run * plan->ncols;
+    if (!r->have[run] || row[plan->col_status] != AFSIM_OK) continue;
+    double v = row[col];
+    if (v < -AFSIM_NEGATIVE_TOL) sum->runs_negative_I++;
+    if (!(v >= sum->I_min)) {
+      sum->I_min = v;
+      sum->I_min_run = run;
+    }
+  }
+}
+
 /* Rank 0 after the last run: the summary, and the results if every run is recorded (else why not). */
 static afsim_status root_finish(const root_state *r, const afsim_sweep_opts *o, afsim_sweep_summary *sum,
                                 afsim_error *err) {
@@ -536,6 +557,7 @@ static afsim_status root_finish(const root_state *r, const afsim_sweep_opts *o, 
   sum->runs_executed = r->executed;
   sum->runs_failed = r->failed;
   sum->runs_complete = r->recorded - r->failed;
+  negative_runs(r, sum);
   sum->run_wall_s = r->run_wall;
   sum->run_cpu_s = r->run_cpu;
   if (r->fatal != AFSIM_OK) {

@@ -178,15 +178,18 @@ static afsim_status collector_setup(const afsim_config *cfg, const afsim_sweep_a
 }
 
 /* The status, message and run statistics of a finished simulation into rec. */
-static void record_outcome(const afsim_sweep_plan *plan, afsim_status st, const afsim_run_result *res,
+static void record_outcome(const afsim_sweep_plan *plan, int dim, afsim_status st, const afsim_run_result *res,
                            const afsim_error *e, afsim_sweep_record *rec) {
   rec->status = st;
   snprintf(rec->message, sizeof rec->message, "%s", st == AFSIM_OK ? "complete" : res->status);
   if (st != AFSIM_OK && strncmp(rec->message, "failed", 6) != 0)
     snprintf(rec->message, sizeof rec->message, "failed: %s", e->msg);
   row_writer w = {plan, rec};
-  for (size_t i = 0; i < afsim_run_stat_count(); i++) /* the run's own wall_s is not the row's (below) */
-    if (!afsim_run_stat_at(i)->wall) put(&w, afsim_run_stat_at(i)->name, afsim_run_stat_at(i)->get(res));
+  /* the columns are named for plan->stat_dim; the values are those of this run's dimension */
+  for (size_t i = 0; i < afsim_run_stat_count(); i++) { /* the run's own wall_s is not the row's (below) */
+    const afsim_run_stat *s = afsim_run_stat_at(i);
+    if (!s->wall) put(&w, afsim_run_stat_name(s, plan->stat_dim), afsim_run_stat_value(s, res, dim));
+  }
 }
 
 /* The Lyapunov exponent and the window analyses of a completed run into rec; only running out of memory is an error. */
@@ -256,7 +259,7 @@ afsim_status afsim_sweep_run_one(const afsim_sweep_plan *plan, size_t run, const
     free(col.kymo);
     return st == AFSIM_INTERRUPTED ? st : afsim_error_set(err, st, "run %zu: %s", run, e.msg);
   }
-  record_outcome(plan, st, &res, &e, rec);
+  record_outcome(plan, cfg.domain.dim == 2 ? 2 : 1, st, &res, &e, rec);
   if (st == AFSIM_OK && (st = record_analyses(plan, &cfg, &col, need_kymo, &res, run, rec, err)) != AFSIM_OK) {
     free(col.kymo);
     return st;

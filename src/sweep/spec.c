@@ -287,6 +287,8 @@ void afsim_sweep_analysis_defaults(afsim_sweep_analysis_opts *o) {
 
 /* ---- the plan ---- */
 
+static int key_named(const afsim_sweep_axis *a, const char *name) { return strcmp(a->name, name) == 0; }
+
 static void add_column(afsim_sweep_plan *p, const char *name) {
   snprintf(p->columns[p->ncols], AFSIM_SWEEP_NAME_LEN, "%s", name);
   p->ncols++;
@@ -307,8 +309,11 @@ static void build_columns(afsim_sweep_plan *p) {
   /* the row's wall and CPU times (the whole run with its analyses), then the run's statistics */
   add_column(p, "wall_s");
   add_column(p, "cpu_s");
+  int dim_varied = 0;
+  for (size_t a = 0; a < p->naxes; a++) dim_varied |= key_named(&p->axes[a], "domain.dim");
+  p->stat_dim = !dim_varied && p->base.domain.dim == 2 ? 2 : 1;
   for (size_t i = 0; i < afsim_run_stat_count(); i++)
-    if (!afsim_run_stat_at(i)->wall) add_column(p, afsim_run_stat_at(i)->name);
+    if (!afsim_run_stat_at(i)->wall) add_column(p, afsim_run_stat_name(afsim_run_stat_at(i), p->stat_dim));
   /* the measures' scalar columns, in the sweep order */
   p->col_class = -1;
   for (size_t k = 0; k < afsim_measure_count(); k++) {
@@ -411,7 +416,6 @@ static unsigned long long fingerprint(const afsim_sweep_plan *p) {
   return h;
 }
 
-static int key_named(const afsim_sweep_axis *a, const char *name) { return strcmp(a->name, name) == 0; }
 
 /* Keys a 1D run does not read, and keys a 2D run does not read. */
 static int key_for_dim(const char *name) {
