@@ -99,9 +99,72 @@ static void test_band(void) {
   CHECK(nc == 2 && Ac == 1);
 }
 
+/* A perfectly periodic standing wave, the pulsatory patterns of Fig. 9 (docs/analysis.md,
+ * "S at R = 0.25"): A = 1 + b cos(2kx) + a cos(kx) cos(wt) + c cos(2kx) cos(2wt), k the mode
+ * M_K = 17 of NP, w 7 periods over NT samples, so mu(x) = 1 + b cos(2kx) exactly (to rounding).
+ * With b = 0 (a linear standing wave, or a uniform oscillation) S = 0 at any amplitude a. With
+ * b > 0 the local means spread over [1 - b, 1 + b]: 2kx takes the 256 phases 2 pi r / 256 twice
+ * each, and the densest band of width 2 delta is at an end of the range (the arcsine density of
+ * cos peaks there; both ends tie, the lower is kept), holding the sites with
+ * cos(2 pi r / 256) <= -(1 - 2 delta / b): 2 (2 R0 + 1) sites, R0 = floor(256 acos(1 - 2 delta / b)
+ * / (2 pi)). So S = 1 - (2 R0 + 1) / 256 when b > delta (-> 1 - acos(1 - 2 delta / b) / pi as the
+ * grid refines) and S = 0 when b <= delta: a coherent, exactly periodic pattern has S > 0 once
+ * its local-mean modulation exceeds delta. */
+enum { M_K = 17 };
+
+static void standing_wave(double *k, double a, double b, double c) {
+  const double pi = acos(-1.0);
+  for (int i = 0; i < NT; i++)
+    for (int j = 0; j < NP; j++) {
+      double kx = 2 * pi * M_K * j / NP, wt = 2 * pi * 7.0 * i / NT;
+      k[i * NP + j] = 1 + b * cos(2 * kx) + a * cos(kx) * cos(wt) + c * cos(2 * kx) * cos(2 * wt);
+    }
+}
+
+static void test_standing_wave(void) {
+  const double pi = acos(-1.0);
+  double *k = malloc((size_t)NT * NP * sizeof(double)), mu[NP], S, Ac;
+  size_t nc;
+  afsim_error err;
+  afsim_gopal_result g;
+  /* b = 0: uniform local mean whatever the amplitude, standing wave or uniform oscillation */
+  const double amps[3] = {0.01, 0.5, 5};
+  for (int n = 0; n < 3; n++) {
+    standing_wave(k, amps[n], 0, 0);
+    afsim_local_mean(k, NT, NP, mu);
+    CHECK(afsim_incoherence_paper(mu, NP, 0.05, &S, &Ac, &nc, NULL, &err) == AFSIM_OK);
+    CHECK_CLOSE(S, 0, 0);
+    CHECK_CLOSE(Ac, 1, 1e-12);
+    for (int i = 0; i < NT; i++)
+      for (int j = 0; j < NP; j++) k[i * NP + j] = 1 + amps[n] * sin(0.37 * i);
+    afsim_local_mean(k, NT, NP, mu);
+    CHECK(afsim_incoherence_paper(mu, NP, 0.05, &S, &Ac, &nc, NULL, &err) == AFSIM_OK);
+    CHECK_CLOSE(S, 0, 0);
+    CHECK(afsim_incoherence_gopal(k, NT, NP, BIN, -0.05, &g, NULL, &err) == AFSIM_OK);
+    CHECK_CLOSE(g.S, 0, 0);
+  }
+  /* b > 0: the closed form above; b = 0.04 (R = 1, Pe = 14 measures 0.042) stays at S = 0,
+   * b = 0.16, 0.23, 0.28 (R = 0.25, Pe = 12, 14, 17) do not */
+  const double bs[5] = {0.04, 0.16, 0.23, 0.28, 0.23}, deltas[5] = {0.05, 0.05, 0.05, 0.05, 0.1};
+  for (int n = 0; n < 5; n++) {
+    double b = bs[n], d = deltas[n];
+    standing_wave(k, 0.8, b, 0.3);
+    afsim_local_mean(k, NT, NP, mu);
+    CHECK(afsim_incoherence_paper(mu, NP, d, &S, &Ac, &nc, NULL, &err) == AFSIM_OK);
+    double want = 0;
+    if (b > d) want = 1 - (2 * floor(256 * acos(1 - 2 * d / b) / (2 * pi)) + 1) / 256;
+    CHECK_CLOSE(S, want, 1e-15);
+    CHECK_MSG(b <= d || (Ac < 1 - b + d && Ac > 1 - b), "b = %g: the band is not the lower end (A_c = %g)", b, Ac);
+    printf("standing wave, mu = 1 + %.2f cos 2kx, delta = %.2f: S_paper = %.6f (closed form %.6f, continuum %.6f)\n",
+           b, d, S, want, b > d ? 1 - acos(1 - 2 * d / b) / pi : 0.0);
+  }
+  free(k);
+}
+
 int main(void) {
   test_local_mean();
   test_fields();
   test_band();
+  test_standing_wave();
   return TEST_SUMMARY();
 }
