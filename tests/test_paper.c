@@ -112,7 +112,7 @@ int main(int argc, char **argv) {
   judge_named("pe34R", &v, &r);
   CHECK(r.verdict == AFSIM_PAPER_DIFFERS);
   judge_named("S-R0.25", &v, &r);
-  CHECK(r.verdict == AFSIM_PAPER_DIFFERS);
+  CHECK(r.verdict == AFSIM_PAPER_DIFFERS && strstr(r.reason, "S at R = 0.25"));
   judge_named("fig1c-chimera", &v, &r);
   CHECK(r.verdict == AFSIM_PAPER_DIFFERS);
   CHECK(strcmp(afsim_paper_verdict_name(AFSIM_PAPER_NOT_REPRODUCIBLE), "not reproducible") == 0);

@@ -285,7 +285,11 @@ static void c_s_r025(const paper_values *v, paper_claim_result *r) {
   NEED(s, "f9.S_R0.25_max");
   AFSIM("largest S at R = 0.25: %.3g", s);
   verdict(r, s <= 0.02);
-  REASON("S <= 0.02 at every Pe of the sweep (mean over seeds)");
+  if (s <= 0.02) REASON("S <= 0.02 at every Pe of the sweep (mean over seeds)");
+  else
+    REASON("S > 0.02 at some Pe (mean over seeds): S counts sites whose local time mean is outside the densest "
+           "band of half-width delta = 0.05, and the pinned standing waves of R = 0.25 have mu varying more along x "
+           "(docs/analysis.md, S at R = 0.25)");
 }
 
 static void c_s_low_pe(const paper_values *v, paper_claim_result *r) {
