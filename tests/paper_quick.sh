@@ -74,6 +74,13 @@ assert m, "no CPU totals in index.html"
 total, longest, call, wall, cores, est = (float(x) for x in m.groups())
 assert total > 10 and 0 < longest <= total and call > 0 and cores == 2, m.groups()
 assert max(longest, total / cores) - 1 <= est <= total / cores + 2 * longest + 1, m.groups()  # Graham
+# every simulation's row names the lowest I of its samples, every sweep's row the lowest over its
+# runs and how many went below -1e-6 (consistent with each other; --quick: the fixed grid's doing)
+sweeps = re.findall(r'N = 512 \(fixed\) per run; lowest I in the samples (-?[0-9.e+-]+), (\d+) run\(s\) below -1e-6'
+                    r'( \(the fixed grid of --quick does not resolve them\))?', html)
+assert len(sweeps) >= 2, sweeps
+assert all((float(v) < -1e-6) == (int(k) > 0) == bool(why) for v, k, why in sweeps), sweeps
+assert len(re.findall(r'\(fixed\); spectral tail [^;<]*; lowest I in the samples -?[0-9]', html)) >= 16
 print("claims", len(claims), "images", len(imgs), "CPU", total, "estimate on 2 cores", est)
 PYEOF
 check "[ $? -eq 0 ]" "(claims.json / index.html checks)"

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "afsim/run.h"
 #include "afsim/paper.h"
 #include "paper_internal.h"
 
@@ -212,7 +213,7 @@ static void html_timing(FILE *f, const paper_report_data *d, const afsim_paper_s
 static void run_grid(const paper_run_def *r, const paper_values *m, char *grid, size_t len) {
   if (r->kind != PAPER_SIM) return;
   double nmax = paper_val(m, "N_used_max"), nxmax = paper_val(m, "Nx_used_max"),
-         tail = paper_val(m, "tail_fraction_max");
+         tail = paper_val(m, "tail_fraction_max"), imin = paper_val(m, "I_min");
   if (isfinite(nxmax))
     snprintf(grid, len, "solver grid up to %g x %g (refine = auto, %g refinements); tail %.2g", nxmax,
              paper_val(m, "Ny_used_max"), paper_val(m, "refinements"), paper_val(m, "solver_tail_max"));
@@ -224,6 +225,38 @@ static void run_grid(const paper_run_def *r, const paper_values *m, char *grid, 
              tail);
   else
     snprintf(grid, len, "N = %g (fixed); spectral tail %.2g", paper_val(m, "N"), tail);
+  size_t used = strlen(grid);
+  if (isfinite(imin) && used < len) snprintf(grid + used, len - used, "; lowest I in the samples %.2g", imin);
+}
+
+/* The grids a sweep's runs needed and how low I went in their samples, from the jobs' meta
+ * values (the sweep table's columns); nothing when no job has them (an older cache). */
+static void sweep_grid(const paper_run_def *r, size_t nj, int quick, char *grid, size_t len) {
+  double nmax = NAN, imin = NAN;
+  size_t refined = 0, negative = 0, have = 0;
+  for (size_t jx = 0; jx < nj; jx++) {
+    const paper_values *m = paper_run_meta(r->id, jx);
+    if (!m || paper_val(m, "status") != 0) continue;
+    double n = paper_val(m, "N_used_max"), i = paper_val(m, "I_min");
+    if (!isfinite(i)) continue;
+    have++;
+    if (isfinite(n) && !(n <= nmax)) nmax = n;
+    if (paper_val(m, "refinements") > 0) refined++;
+    if (!(i >= imin)) imin = i;
+    if (i < -AFSIM_NEGATIVE_TOL) negative++;
+  }
+  const char *how = quick ? "N = 512 (fixed) per run" : "from N = 512, refined per run as needed (domain.refine = auto)";
+  if (!have) {
+    snprintf(grid, len, "%s", how);
+    return;
+  }
+  int n = isfinite(nmax) ? snprintf(grid, len, "%s: up to N = %g (%zu of %zu complete runs refined)", how, nmax, refined, have)
+                         : snprintf(grid, len, "%s", how);
+  if (n < 0 || (size_t)n >= len) return;
+  snprintf(grid + n, len - (size_t)n, "; lowest I in the samples %.2g, %zu run(s) below -1e-6%s", imin, negative,
+           !negative ? ""
+           : quick   ? " (the fixed grid of --quick does not resolve them)"
+                     : " (the time error of depleted fields at the sweep's tolerance, docs/numerics.md)");
 }
 
 /* A run's status over its jobs ("complete", the failure, or the sweep's count of failed runs). */
@@ -249,7 +282,7 @@ static void html_run_row(FILE *f, const paper_run_def *r, int quick) {
   paper_run_command(r, quick, cmd, sizeof cmd);
   size_t nj = paper_run_jobs(r->id), nfail = 0;
   double wall = 0, cpu = 0;
-  char grid[256] = "", status[512] = "";
+  char grid[512] = "", status[512] = "";
   for (size_t jx = 0; jx < nj; jx++) {
     const paper_values *m = paper_run_meta(r->id, jx);
     if (!m) {
@@ -269,10 +302,8 @@ static void html_run_row(FILE *f, const paper_run_def *r, int quick) {
   }
   run_status(r, nj, nfail, status, sizeof status);
   /* a sweep's runs start at the configured N and, in the full report, refine as each needs
-   * (domain.refine = auto; --quick keeps the grid fixed); a sweep keeps no grid record */
-  if (!grid[0] && r->kind == PAPER_SWEEP)
-    snprintf(grid, sizeof grid, "%s", quick ? "N = 512 (fixed) per run"
-                                            : "from N = 512, refined per run as needed (domain.refine = auto)");
+   * (domain.refine = auto; --quick keeps the grid fixed) */
+  if (!grid[0] && r->kind == PAPER_SWEEP) sweep_grid(r, nj, quick, grid, sizeof grid);
   if (!grid[0]) snprintf(grid, sizeof grid, "-");
   const char *cells[4] = {r->id, cmd, grid, status};
   static const char *const open[4] = {"<tr><td>", "</td><td><code>", "</code></td><td>", "</td><td>"};
