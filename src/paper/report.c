@@ -7,8 +7,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "afsim/run.h"
 #include "afsim/paper.h"
+#include "afsim/run.h"
 #include "paper_internal.h"
 
 const char *paper_run_base(const char *id);

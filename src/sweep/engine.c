@@ -541,6 +541,7 @@ static void negative_runs(const root_state *r, afsim_sweep_summary *sum) {
     const double *row = r->table + run * plan->ncols;
     if (!r->have[run] || row[plan->col_status] != AFSIM_OK) continue;
     double v = row[col];
+    if (!isfinite(v)) continue;
     if (v < -AFSIM_NEGATIVE_TOL) sum->runs_negative_I++;
     if (!(v >= sum->I_min)) {
       sum->I_min = v;
