@@ -40,5 +40,17 @@ done
 # the highest limit is enough for these runs
 check '[ $completed -ge 2 ]' "($completed completed, $refused refused)"
 echo "ulimit -v sweeps: $completed completed, $refused refused with out of memory"
+
+# afsim run of a 2D run that may refine to 2560 x 640 (185 MB of state buffers) under 250 MB:
+# exit 1 before anything is written, the message naming the grid, the size and the cure
+# (domain.N_max); with refinement off the same run fits
+TWOD=(run "$SRC/examples/fig12.ini" --set time.T=0.2 --set output.every=0.1 --set output.snapshots= --quiet)
+(ulimit -v 250000; exec timeout -s KILL 60 "$AFSIM" "${TWOD[@]}" -o r2d.h5 2>err)
+rc=$?
+check '[ $rc -eq 1 ] && [ ! -e r2d.h5 ] && [ ! -e r2d.h5.part ]' "(2D run under 250 MB: exit $rc $(ls r2d* 2>/dev/null))"
+check 'grep -q "out of memory for the state buffers of a run that may refine to 2560 x 640 points (185 MB): lower domain.N_max" err' \
+  "($(cat err))"
+(ulimit -v 250000; exec timeout -s KILL 60 "$AFSIM" "${TWOD[@]}" --set domain.refine=off -o r2d.h5 2>err)
+check '[ $? -eq 0 ] && [ -s r2d.h5 ]' "(the same run on its fixed grid under 250 MB: $(cat err))"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -887,8 +887,18 @@ static afsim_status alloc_buffers(run_ctx *c, double **u, afsim_error *err) {
   }
   if (c->np_out != c->np_max) c->Ao = malloc(2 * c->np_out * sizeof(double));
   if (!*u || !c->A || !c->u_last || !c->ckbuf || (c->refine && (!c->good || !c->scratch)) ||
-      (c->np_out != c->np_max && !c->Ao))
-    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory");
+      (c->np_out != c->np_max && !c->Ao)) {
+    /* the buffers are sized for the finest grid the run may refine to: say which, and what bounds it */
+    double bytes = 8.0 * ((c->refine ? 4.0 : 3.0) * (double)c->len_max + (c->refine ? 6.0 : 2.0) * (double)c->np_max +
+                          (c->np_out != c->np_max ? 2.0 * (double)c->np_out : 0));
+    if (c->refine)
+      return afsim_error_set(err, AFSIM_ERR_NOMEM,
+                             "out of memory for the state buffers of a run that may refine to %d x %d points "
+                             "(%.3g MB): lower domain.N_max, or run where more memory is free",
+                             c->nx_max, c->ny_max, bytes / 1e6);
+    return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory for the state buffers of a %d x %d grid (%.3g MB)",
+                           c->nx, c->ny, bytes / 1e6);
+  }
   c->Iv = c->A + c->np_max;
   if (!c->Ao) c->Ao = c->A;
   c->Io = c->Ao == c->A ? c->Iv : c->Ao + c->np_out;
