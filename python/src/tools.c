@@ -629,6 +629,7 @@ static const afpy_field sweep_counts[] = {SUM("runs_total", AFPY_SIZE, runs_tota
 static const afpy_field sweep_fields[] = {
     SUM("runs_in_journal", AFPY_SIZE, runs_in_journal), SUM("runs_executed", AFPY_SIZE, runs_executed),
     SUM("runs_complete", AFPY_SIZE, runs_complete),     SUM("runs_failed", AFPY_SIZE, runs_failed),
+    SUM("runs_negative_I", AFPY_SIZE, runs_negative_I), SUM("I_min", AFPY_DOUBLE, I_min),
     SUM("jobs", AFPY_INT, jobs),                        SUM("ranks", AFPY_INT, ranks),
     SUM("wall_s", AFPY_DOUBLE, wall_s)};
 

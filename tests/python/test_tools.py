@@ -124,6 +124,10 @@ def test_sweep(cli, tmp_path):
     keep = [i for i, c in enumerate(cols) if c not in ("wall_s", "cpu_s")]
     assert res["runs/table"][:, keep].tobytes() == ref["runs/table"][:, keep].tobytes()
     assert res["summary"]["runs_total"] == 2 and res["summary"]["runs_failed"] == 0
+    # the lowest I over the runs: the table's I_min column, as the command's --json gives it
+    imin = res["runs/table"][:, cols.index("I_min")]
+    assert res["summary"]["I_min"] == imin.min()
+    assert res["summary"]["runs_negative_I"] == int((imin < -1e-6).sum())
     assert progress and progress[-1] == (2.0, 2.0)
     with pytest.raises(afsim.ConfigError):
         afsim.sweep(afsim.Config(), ["nosuchkey=1,2"])
