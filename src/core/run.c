@@ -860,6 +860,12 @@ static afsim_status refine_worker(afsim_dist_run *dist, const afsim_config *cfg,
 /* The run's buffers on the finest grid (the first grid's pde is made): the state u, the
  * samples, the last sample's state, the checkpoint and, refining, the transfers; freed by
  * free_run. */
+/* malloc of n doubles, counting the bytes asked for into *bytes. */
+static double *alloc_doubles(size_t n, size_t *bytes) {
+  *bytes += n * sizeof(double);
+  return malloc(n * sizeof(double));
+}
+
 static afsim_status alloc_buffers(run_ctx *c, double **u, afsim_error *err) {
   const afsim_config *cfg = c->cfg;
   c->nx_out = afsim_config_output_n(cfg, 0);
@@ -873,31 +879,30 @@ static afsim_status alloc_buffers(run_ctx *c, double **u, afsim_error *err) {
   c->np = afsim_pde_npoints(c->pde);
   c->len = afsim_pde_state_len(c->pde);
   if (c->dist && !c->refine) c->np_max = c->np_out = c->np, c->len_max = c->len; /* process 0 holds the whole grid */
-  *u = malloc(c->len_max * sizeof(double));
-  c->A = malloc(2 * c->np_max * sizeof(double));
-  c->u_last = malloc(c->len_max * sizeof(double));
-  c->ckbuf = malloc(c->len_max * sizeof(double));
+  size_t bytes = 0; /* what the buffers ask for, for the message if they cannot be had */
+  *u = alloc_doubles(c->len_max, &bytes);
+  c->A = alloc_doubles(2 * c->np_max, &bytes);
+  c->u_last = alloc_doubles(c->len_max, &bytes);
+  c->ckbuf = alloc_doubles(c->len_max, &bytes);
   c->last_index = -1;
   c->nx_last = c->nx;
   c->ny_last = c->ny;
   if (c->refine) {
-    c->good = malloc(c->len_max * sizeof(double));
+    c->good = alloc_doubles(c->len_max, &bytes);
     c->good_cap = c->len_max;
-    c->scratch = malloc(4 * c->np_max * sizeof(double));
+    c->scratch = alloc_doubles(4 * c->np_max, &bytes);
   }
-  if (c->np_out != c->np_max) c->Ao = malloc(2 * c->np_out * sizeof(double));
+  if (c->np_out != c->np_max) c->Ao = alloc_doubles(2 * c->np_out, &bytes);
   if (!*u || !c->A || !c->u_last || !c->ckbuf || (c->refine && (!c->good || !c->scratch)) ||
       (c->np_out != c->np_max && !c->Ao)) {
     /* the buffers are sized for the finest grid the run may refine to: say which, and what bounds it */
-    double bytes = 8.0 * ((c->refine ? 4.0 : 3.0) * (double)c->len_max + (c->refine ? 6.0 : 2.0) * (double)c->np_max +
-                          (c->np_out != c->np_max ? 2.0 * (double)c->np_out : 0));
     if (c->refine)
       return afsim_error_set(err, AFSIM_ERR_NOMEM,
                              "out of memory for the state buffers of a run that may refine to %d x %d points "
                              "(%.3g MB): lower domain.N_max, or run where more memory is free",
-                             c->nx_max, c->ny_max, bytes / 1e6);
+                             c->nx_max, c->ny_max, (double)bytes / 1e6);
     return afsim_error_set(err, AFSIM_ERR_NOMEM, "out of memory for the state buffers of a %d x %d grid (%.3g MB)",
-                           c->nx, c->ny, bytes / 1e6);
+                           c->nx, c->ny, (double)bytes / 1e6);
   }
   c->Iv = c->A + c->np_max;
   if (!c->Ao) c->Ao = c->A;
